@@ -1,0 +1,45 @@
+# Study settings for `snakemake -c2 validate`. Every key is checked against
+# workflow/schemas/config.schema.yaml when the workflow loads.
+
+# Population size (the thesis ran 1000 Latin-hypercube samples) and the one global seed.
+n_samples: 1000
+seed: 20150601
+# scipy LatinHypercube optimisation: random-cd (lower centred discrepancy, same strata) or none.
+lhs_optimization: random-cd
+
+# Ages (years) for which every risk and risk curve is computed (thesis: 30 and 70).
+risk_ages_years: [30, 70]
+
+# Occupant age of the population (each sample's own age, one more LHS column).
+# Chosen, not published by the thesis: weighted (RATWGT) log-moments of driver age in NASS/CDS
+# 2000-2012 frontal crashes, model year 2000+, age >= 16 (n = 8050 in the shared occupant file):
+# weighted median 33, quartiles 22 and 51 years.
+population_age:
+  family: lognormal
+  meanlog: 3.52
+  sdlog: 0.45
+  truncation: {lower: 16.0, upper: 97.0}
+  unit: years
+  reference: NASS/CDS 2000-2012 frontal drivers, weighted log-moments (see comment)
+
+# Simulation batch size: samples per job (one pybullet client per job).
+batch_size: 50
+
+# Inputs. Relative paths are relative to the working directory (the repository root).
+parameters_file: config/parameters.yaml
+# Written by the fitting phase; read only when a parameter says `source: fitted`.
+fitted_parameters_file: results/fitting/fitted_parameters.yaml
+
+# NASS/CDS field data (phase 3 and 4). null = no field data: the simulation side still runs.
+# See the README, "Field data", for how to obtain the files from NHTSA.
+field_data:
+  nass_dir: null
+
+# Thesis Figure 2: Monte Carlo of the stress in a bolt with a normally distributed diameter.
+bolt:
+  diameter_mean_mm: 10.0
+  diameter_sd_mm: 1.0
+  # F = 100*pi/4 N gives a deterministic stress of exactly 1 MPa at the mean diameter.
+  force_n: 78.53981633974483
+  n_samples: 100000
+  seed: 2

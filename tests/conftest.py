@@ -1,0 +1,61 @@
+"""Shared fixtures: the repository, the default catalogue, and a scratch workflow directory."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def repo() -> Path:
+    return REPO
+
+
+@pytest.fixture(scope="session")
+def catalogue():
+    from stochbuck.parameters import load_parameter_catalogue
+
+    return load_parameter_catalogue(REPO / "config" / "parameters.yaml")
+
+
+def make_workdir(path: Path) -> Path:
+    """A working directory holding copies of config/ and the test config (paths made absolute)."""
+    shutil.copytree(REPO / "config", path / "config")
+    test_config = yaml.safe_load((REPO / "tests" / "config" / "config.yaml").read_text())
+    nass_dir = test_config.get("field_data", {}).get("nass_dir")
+    if nass_dir:
+        test_config["field_data"]["nass_dir"] = str((REPO / nass_dir).resolve())
+    (path / "test_config.yaml").write_text(yaml.safe_dump(test_config, sort_keys=False))
+    return path
+
+
+def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(REPO / "Snakefile"),
+        "-d",
+        str(workdir),
+        "--configfile",
+        str(workdir / "test_config.yaml"),
+        "-c2",
+        *args,
+    ]
+    result = subprocess.run(cmd, capture_output=True, text=True, cwd=workdir)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake failed:\n{result.stdout}\n{result.stderr}")
+    return result
+
+
+@pytest.fixture()
+def workdir(tmp_path) -> Path:
+    return make_workdir(tmp_path)

@@ -1,0 +1,86 @@
+"""The workflow through the real snakemake CLI: end-to-end run and rerun precision."""
+
+from __future__ import annotations
+
+import re
+
+import pandas as pd
+import pytest
+import yaml
+from conftest import run_snakemake
+
+pytestmark = pytest.mark.slow
+
+
+def scheduled_rules(workdir, target="validate") -> set[str]:
+    """Rules a dry run would execute (parsed from its job-stats table)."""
+    out = run_snakemake(workdir, "-n", target, "--quiet", "rules").stdout
+    rules = set()
+    in_table = False
+    for line in out.splitlines():
+        if line.startswith("job") and "count" in line:
+            in_table = True
+            continue
+        if in_table:
+            match = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+            if match and match.group(1) != "total":
+                rules.add(match.group(1))
+    return rules
+
+
+@pytest.fixture(scope="module")
+def finished_workdir(tmp_path_factory):
+    from conftest import make_workdir
+
+    workdir = make_workdir(tmp_path_factory.mktemp("e2e"))
+    run_snakemake(workdir, "validate")
+    return workdir
+
+
+def test_end_to_end_validate(finished_workdir):
+    samples = pd.read_parquet(finished_workdir / "results/design/samples.parquet")
+    assert len(samples) == 24
+    assert samples["sample"].tolist() == list(range(24))
+    bolt = pd.read_csv(finished_workdir / "results/figures/fig02_bolt_monte_carlo.csv")
+    assert bolt.loc[0, "mean_stress_mpa"] == pytest.approx(1.03, abs=0.01)
+    for figure in ("results/design/marginals.png", "results/figures/fig02_bolt_monte_carlo.png"):
+        assert (finished_workdir / figure).stat().st_size > 10_000
+    # nothing left to do after a complete run
+    assert scheduled_rules(finished_workdir) == set()
+
+
+def test_parameter_edit_reruns_design_not_bolt(finished_workdir):
+    path = finished_workdir / "config/parameters.yaml"
+    original = path.read_text()
+    data = yaml.safe_load(original)
+    data["parameters"]["belt_limiter_kn"]["mu"] = 4.5
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    try:
+        rules = scheduled_rules(finished_workdir)
+    finally:
+        path.write_text(original)
+    assert "sample_design" in rules and "validate" in rules
+    assert "bolt_figure" not in rules
+
+
+def test_bolt_edit_reruns_only_bolt(finished_workdir):
+    config_path = finished_workdir / "test_config.yaml"
+    original = config_path.read_text()
+    data = yaml.safe_load(original)
+    data["bolt"]["diameter_sd_mm"] = 0.8
+    config_path.write_text(yaml.safe_dump(data, sort_keys=False))
+    try:
+        rules = scheduled_rules(finished_workdir)
+    finally:
+        config_path.write_text(original)
+    assert rules == {"bolt_figure", "validate"}
+
+
+def test_bad_config_fails_with_the_key(workdir):
+    config_path = workdir / "test_config.yaml"
+    data = yaml.safe_load(config_path.read_text())
+    data["n_samples"] = -3
+    config_path.write_text(yaml.safe_dump(data))
+    result = run_snakemake(workdir, "-n", "validate", check=False)
+    assert result.returncode != 0
+    assert "n_samples: -3 must be >= 1" in result.stdout + result.stderr

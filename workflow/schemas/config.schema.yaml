@@ -1,0 +1,35 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stochbuck study settings (config/config.yaml)
+type: object
+additionalProperties: false
+required: [n_samples, seed, risk_ages_years, population_age, batch_size, parameters_file, bolt]
+properties:
+  n_samples: {type: integer, minimum: 1}
+  seed: {type: integer, minimum: 0}
+  lhs_optimization: {enum: [random-cd, none], default: random-cd}
+  risk_ages_years:
+    type: array
+    minItems: 1
+    items: {type: number, minimum: 16, maximum: 120}
+  population_age:
+    # checked in full by the parameter-catalogue rules (family, values, truncation)
+    type: object
+  batch_size: {type: integer, minimum: 1}
+  parameters_file: {type: string}
+  fitted_parameters_file: {type: string, default: results/fitting/fitted_parameters.yaml}
+  field_data:
+    type: object
+    additionalProperties: false
+    default: {nass_dir: null}
+    properties:
+      nass_dir: {type: [string, "null"], default: null}
+  bolt:
+    type: object
+    additionalProperties: false
+    required: [diameter_mean_mm, diameter_sd_mm, force_n, n_samples, seed]
+    properties:
+      diameter_mean_mm: {type: number, exclusiveMinimum: 0}
+      diameter_sd_mm: {type: number, exclusiveMinimum: 0}
+      force_n: {type: number, exclusiveMinimum: 0}
+      n_samples: {type: integer, minimum: 2}
+      seed: {type: integer, minimum: 0}

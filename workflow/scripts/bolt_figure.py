@@ -1,0 +1,14 @@
+"""Rule `bolt_figure`: thesis Figure 2 and its summary CSV."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821
+
+from stochbuck.bolt import bolt_monte_carlo  # noqa: E402
+from stochbuck.plots import plot_bolt_monte_carlo  # noqa: E402
+
+sm = snakemake  # noqa: F821
+stress_mpa, summary = bolt_monte_carlo(**sm.params.bolt)
+summary.to_csv(sm.output.summary, index=False)
+plot_bolt_monte_carlo(stress_mpa, summary, sm.output.figure)
+print(summary.to_string(index=False), file=sys.stderr)

@@ -1,0 +1,21 @@
+"""Rule `design`: parameter catalogue -> results/design/samples.parquet and marginals figure."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821
+
+from stochbuck.design import sample_design  # noqa: E402
+from stochbuck.distributions import Marginal  # noqa: E402
+from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
+from stochbuck.plots import plot_design_marginals  # noqa: E402
+
+sm = snakemake  # noqa: F821
+fitted = sm.input.fitted if sm.input.fitted else None
+catalogue = load_parameter_catalogue(sm.input.parameters, fitted)
+age_spec = sm.params.population_age
+age = Marginal("age_years", age_spec["family"], dict(age_spec))
+optimization = None if sm.params.lhs_optimization == "none" else sm.params.lhs_optimization
+design = sample_design(catalogue, sm.params.n_samples, sm.params.seed, age, optimization)
+design.to_parquet(sm.output.samples, index=False)
+plot_design_marginals(design, {**catalogue, "age_years": age}, sm.output.marginals)
+print(f"design: {len(design)} samples x {design.shape[1] - 1} columns", file=sys.stderr)
