@@ -43,7 +43,9 @@ def main() -> None:
         plain = median_seconds(catalogue, age, n, None, args.repeats)
         optimised = median_seconds(catalogue, age, n, "random-cd", args.repeats)
         medians[n] = optimised
-        print(f"n={n} median_s_random_cd={optimised:.3f} median_s_plain_lhs={plain:.4f}", flush=True)
+        print(
+            f"n={n} median_s_random_cd={optimised:.3f} median_s_plain_lhs={plain:.4f}", flush=True
+        )
     if len(args.sizes) >= 2:
         a, b = args.sizes[0], args.sizes[-1]
         print(f"ratio_n{b}_over_n{a}={medians[b] / medians[a]:.1f}")
