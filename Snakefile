@@ -22,6 +22,7 @@ check_config(config, "config")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/risk.smk"
 
 
 rule validate:
@@ -29,6 +30,7 @@ rule validate:
     input:
         rules.design.input,
         rules.figures.input,
+        rules.weibull_fit.output,
 
 
 rule all:

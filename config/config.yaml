@@ -22,6 +22,12 @@ population_age:
   unit: years
   reference: NASS/CDS 2000-2012 frontal drivers, weighted log-moments (see comment)
 
+# Rib-fracture risk (phase 2): Weibull estimator for the age-25 ultimate strain (mle or ls) and
+# the age of the per-rib probability figure (thesis Figure 38: 70-year-old).
+risk:
+  weibull_method: mle
+  rib_figure_age_years: 70
+
 # Simulation batch size: samples per job (one pybullet client per job).
 batch_size: 50
 

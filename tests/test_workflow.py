@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -84,3 +85,30 @@ def test_bad_config_fails_with_the_key(workdir):
     result = run_snakemake(workdir, "-n", "validate", check=False)
     assert result.returncode != 0
     assert "n_samples: -3 must be >= 1" in result.stdout + result.stderr
+
+
+def test_risk_rules_on_given_peaks(finished_workdir):
+    """The risk phase through snakemake on a peaks table (as the simulation phase writes it)."""
+    from stochbuck import risk
+
+    samples = pd.read_parquet(finished_workdir / "results/design/samples.parquet")
+    rng = np.random.default_rng(0)
+    peaks = pd.DataFrame({"sample": samples["sample"], "status": "ok"})
+    for column in risk.rib_columns():
+        peaks[column] = rng.uniform(0.0, 0.03, len(samples))
+    peaks.loc[3, "status"] = "blow_up"
+    (finished_workdir / "results/simulation").mkdir(parents=True, exist_ok=True)
+    peaks.to_parquet(finished_workdir / "results/simulation/peaks.parquet", index=False)
+    targets = ["results/risk/risk.parquet", "results/figures/fig38_rib_fracture_probability.csv"]
+    run_snakemake(finished_workdir, *targets)
+    table = pd.read_parquet(finished_workdir / targets[0])
+    # configured ages 30 and 70 plus each sample's own age
+    assert len(table) == 3 * len(samples)
+    assert set(table["age_source"]) == {"configured", "sampled"}
+    flagged = table[table["sample"] == 3]
+    assert (flagged["status"] == "blow_up").all() and flagged["p_ais3"].isna().all()
+    at30 = table[(table.age_years == 30) & (table.status == "ok")].set_index("sample")
+    at70 = table[(table.age_years == 70) & (table.status == "ok")].set_index("sample")
+    assert (at70["p_ais3"] >= at30["p_ais3"]).all()
+    fig38 = pd.read_csv(finished_workdir / targets[1], index_col=0)
+    assert fig38.loc["sum", "inboard"] == pytest.approx(fig38.drop("sum")["inboard"].sum())

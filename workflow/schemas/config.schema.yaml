@@ -14,6 +14,13 @@ properties:
   population_age:
     # checked in full by the parameter-catalogue rules (family, values, truncation)
     type: object
+  risk:
+    type: object
+    additionalProperties: false
+    default: {weibull_method: mle, rib_figure_age_years: 70}
+    properties:
+      weibull_method: {enum: [mle, ls], default: mle}
+      rib_figure_age_years: {type: number, minimum: 16, maximum: 120, default: 70}
   batch_size: {type: integer, minimum: 1}
   parameters_file: {type: string}
   fitted_parameters_file: {type: string, default: results/fitting/fitted_parameters.yaml}

@@ -381,3 +381,39 @@ def mean_rib_probabilities(
         age_years=float(age_years),
     )
     return mean
+
+
+def write_weibull_fit(
+    fit: WeibullFit, all_fits: Mapping[str, WeibullFit], path, points=FORMAN_AGE25_POINTS
+) -> None:
+    """The chosen fit (used downstream) plus every estimator's values, as YAML."""
+    import yaml
+
+    payload = {
+        "method": fit.method,
+        "shape": float(fit.shape),
+        "scale_strain": float(fit.scale_strain),
+        "reference_age_years": REFERENCE_AGE_YEARS,
+        "median_strain_age30": fit.median_strain(30.0),
+        "data": "Forman et al. 2012 age-25 ultimate-strain ECDF, 12 subjects (Kemper 2005/2007)",
+        "n_points": len(points.strain_pct),
+        "all_methods": {
+            name: {"shape": float(f.shape), "scale_strain": float(f.scale_strain)}
+            for name, f in all_fits.items()
+        },
+    }
+    with open(path, "w") as handle:
+        yaml.safe_dump(payload, handle, sort_keys=False)
+
+
+def read_weibull_fit(path) -> WeibullFit:
+    import yaml
+
+    with open(path) as handle:
+        data = yaml.safe_load(handle)
+    for key in ("shape", "scale_strain", "method"):
+        if key not in data:
+            raise ValueError(f"{path}: missing key {key!r}")
+    return WeibullFit(
+        shape=float(data["shape"]), scale_strain=float(data["scale_strain"]), method=data["method"]
+    )

@@ -1,0 +1,50 @@
+# Phase 2: rib-fracture risk from peak rib strains (Weibull failure strain, age, Poisson-binomial).
+
+
+rule weibull_fit:
+    output:
+        fit="results/risk/weibull_fit.yaml",
+        figure=report(
+            "results/figures/fig20_weibull_failure_strain.png",
+            caption="../report/fig20_weibull_failure_strain.rst",
+            category="Rib fracture risk",
+        ),
+    log:
+        "logs/risk/weibull_fit.log",
+    params:
+        method=config["risk"]["weibull_method"],
+    script:
+        "../scripts/weibull_fit.py"
+
+
+rule risk:
+    input:
+        peaks="results/simulation/peaks.parquet",
+        samples="results/design/samples.parquet",
+        fit="results/risk/weibull_fit.yaml",
+    output:
+        risk="results/risk/risk.parquet",
+    log:
+        "logs/risk/risk.log",
+    params:
+        ages_years=config["risk_ages_years"],
+    script:
+        "../scripts/risk.py"
+
+
+rule rib_probability_figure:
+    input:
+        risk="results/risk/risk.parquet",
+    output:
+        figure=report(
+            "results/figures/fig38_rib_fracture_probability.png",
+            caption="../report/fig38_rib_fracture_probability.rst",
+            category="Rib fracture risk",
+        ),
+        table="results/figures/fig38_rib_fracture_probability.csv",
+    log:
+        "logs/risk/rib_probability_figure.log",
+    params:
+        age_years=config["risk"]["rib_figure_age_years"],
+    script:
+        "../scripts/rib_probability_figure.py"
