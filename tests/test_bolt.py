@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from stochbuck.bolt import bolt_monte_carlo, bolt_stress_mpa
 
 

@@ -6,6 +6,7 @@ import copy
 
 import pytest
 import yaml
+
 from stochbuck.parameters import load_parameter_catalogue, nominal_sample
 from stochbuck.schema_check import ConfigError
 from stochbuck.settings import check_config

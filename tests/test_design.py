@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 import statsmodels.api as sm
 from scipy import special, stats
+
 from stochbuck.design import latin_hypercube, lhs_columns, sample_design
 from stochbuck.settings import load_config, population_age_marginal
 

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats
+
 from stochbuck import cli_risk, risk, risk_plots
 
 STRAIN_COLS = risk.rib_columns()
