@@ -23,6 +23,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/risk.smk"
+include: "workflow/rules/pulse.smk"
 
 
 rule validate:
@@ -31,6 +32,7 @@ rule validate:
         rules.design.input,
         rules.figures.input,
         rules.weibull_fit.output,
+        rules.pulse_analysis.output,
 
 
 rule all:

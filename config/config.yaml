@@ -28,6 +28,16 @@ risk:
   weibull_method: mle
   rib_figure_age_years: 70
 
+# Crash-pulse shape (phase 3). The buck rebuilds every pulse from `basis_file`. The default is
+# the SVD basis of the lumped-mass pulse library (stochbuck.crash_model), committed in resources/
+# and regenerated bit for bit by the `pulse_analysis` rule into results/pulse/pulse_basis.csv;
+# point basis_file at another basis (same CSV columns) to use it.
+pulse:
+  basis_file: resources/pulse_basis_lumped_mass.csv
+  library_cases: 805
+  library_seed: 2015
+  n_eigvecs: 10
+
 # Simulation batch size: samples per job (one pybullet client per job).
 batch_size: 50
 

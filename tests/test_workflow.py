@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from conftest import run_snakemake
+from conftest import REPO, run_snakemake
 
 pytestmark = pytest.mark.slow
 
@@ -46,6 +46,9 @@ def test_end_to_end_validate(finished_workdir):
     assert bolt.loc[0, "mean_stress_mpa"] == pytest.approx(1.03, abs=0.01)
     for figure in ("results/design/marginals.png", "results/figures/fig02_bolt_monte_carlo.png"):
         assert (finished_workdir / figure).stat().st_size > 10_000
+    # the committed default pulse basis is exactly what the pulse phase regenerates
+    regenerated = (finished_workdir / "results/pulse/pulse_basis.csv").read_bytes()
+    assert regenerated == (REPO / "resources/pulse_basis_lumped_mass.csv").read_bytes()
     # nothing left to do after a complete run
     assert scheduled_rules(finished_workdir) == set()
 

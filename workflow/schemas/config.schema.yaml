@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 title: stochbuck study settings (config/config.yaml)
 type: object
 additionalProperties: false
-required: [n_samples, seed, risk_ages_years, population_age, batch_size, parameters_file, bolt]
+required: [n_samples, seed, risk_ages_years, population_age, batch_size, parameters_file, bolt, pulse]
 properties:
   n_samples: {type: integer, minimum: 1}
   seed: {type: integer, minimum: 0}
@@ -21,6 +21,15 @@ properties:
     properties:
       weibull_method: {enum: [mle, ls], default: mle}
       rib_figure_age_years: {type: number, minimum: 16, maximum: 120, default: 70}
+  pulse:
+    type: object
+    additionalProperties: false
+    required: [basis_file, library_cases, library_seed, n_eigvecs]
+    properties:
+      basis_file: {type: string}
+      library_cases: {type: integer, minimum: 20}
+      library_seed: {type: integer, minimum: 0}
+      n_eigvecs: {type: integer, minimum: 3, maximum: 20}
   batch_size: {type: integer, minimum: 1}
   parameters_file: {type: string}
   fitted_parameters_file: {type: string, default: results/fitting/fitted_parameters.yaml}
