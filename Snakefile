@@ -24,6 +24,7 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/risk.smk"
 include: "workflow/rules/pulse.smk"
+include: "workflow/rules/fitting.smk"
 
 
 rule validate:
@@ -33,6 +34,7 @@ rule validate:
         rules.figures.input,
         rules.weibull_fit.output,
         rules.pulse_analysis.output,
+        rules.fit_field.output if config["field_data"]["nass_dir"] else [],
 
 
 rule all:

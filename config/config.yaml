@@ -50,6 +50,15 @@ fitted_parameters_file: results/fitting/fitted_parameters.yaml
 # See the README, "Field data", for how to obtain the files from NHTSA.
 field_data:
   nass_dir: null
+  # Occupant-level file (one row per front outboard occupant, clock PDOF, intrusion classes),
+  # relative to nass_dir; null to use only the yearly tables.
+  occupants_file: cds_occupants_2000_2014.csv
+  # NASS/CDS yearly tables with NHTSA column names (ACCIDENT, GV, VE, OA, OI, VI), file names
+  # <prefix><table>.csv in nass_dir, e.g. [{year: 2015, prefix: cds2015_}].
+  yearly_tables: []
+  # The thesis selection: case years and minimum model year.
+  case_years: [2000, 2012]
+  min_model_year: 2000
 
 # Thesis Figure 2: Monte Carlo of the stress in a bolt with a normally distributed diameter.
 bolt:

@@ -46,6 +46,18 @@ def test_end_to_end_validate(finished_workdir):
     assert bolt.loc[0, "mean_stress_mpa"] == pytest.approx(1.03, abs=0.01)
     for figure in ("results/design/marginals.png", "results/figures/fig02_bolt_monte_carlo.png"):
         assert (finished_workdir / figure).stat().st_size > 10_000
+    # the field path runs on the real NASS/CDS files the test config points at
+    flow = pd.read_csv(finished_workdir / "results/fitting/cohort_flow.csv")
+    assert flow["n"].iloc[0] == 32644 and flow["n"].is_monotonic_decreasing
+    fitted = yaml.safe_load(
+        (finished_workdir / "results/fitting/fitted_parameters.yaml").read_text()
+    )
+    assert set(fitted["parameters"]) == {
+        "delta_v_kmh",
+        "pdof_deg",
+        "ip_intrusion_mm",
+        "floor_intrusion_mm",
+    }
     # the committed default pulse basis is exactly what the pulse phase regenerates
     regenerated = (finished_workdir / "results/pulse/pulse_basis.csv").read_bytes()
     assert regenerated == (REPO / "resources/pulse_basis_lumped_mass.csv").read_bytes()

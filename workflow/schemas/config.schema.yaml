@@ -39,6 +39,24 @@ properties:
     default: {nass_dir: null}
     properties:
       nass_dir: {type: [string, "null"], default: null}
+      occupants_file: {type: [string, "null"], default: cds_occupants_2000_2014.csv}
+      yearly_tables:
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [year, prefix]
+          properties:
+            year: {type: integer, minimum: 1979}
+            prefix: {type: string}
+      case_years:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: integer}
+        default: [2000, 2012]
+      min_model_year: {type: integer, default: 2000}
   bolt:
     type: object
     additionalProperties: false

@@ -1,0 +1,870 @@
+"""NASS/CDS field data: readers into one canonical occupant table, and the thesis selection.
+
+Two sources are read into the same table (one row per occupant, `CANONICAL_COLUMNS`):
+
+- `read_cds_yearly`: one NASS/CDS year as NHTSA tables (ACCIDENT, GV, VE, OA, OI and, if
+  present, VI), holding either NHTSA's numeric codes or their SAS-format labels.
+- `read_cds_occupants`: the occupant-level 2000-2014 extract `cds_occupants_2000_2014.csv`.
+
+Conventions (angles as in the study spec, "Crash-angle convention"):
+
+- PDOF in degrees on (-180, 180]: 0 = frontal, negative = from the left = near side for the
+  driver. NASS PDOF 0..359 (clockwise seen from above) maps by wrapping: 345 -> -15.
+- PDOF from the delta-V components, when PDOF1 is lost: NASS DVLONG < 0 for a frontal impact
+  and DVLAT > 0 when the force comes from the left (checked on the 2015 tables: every vehicle
+  with left-side damage, GAD1 = L, and every 10 and 11 o'clock DOF1 has DVLAT > 0). The force
+  comes from the direction opposite to the velocity change, so
+  pdof_deg = atan2(-DVLAT, -DVLONG). Components are whole km/h, so at low delta-V the angle is
+  coarse (a 1 km/h step at 20 km/h is about 3 deg); such values are treated as exact.
+- Clock directions (pdo1, 1..12) are interval-censored: hour h covers 30*h +- 15 deg, e.g.
+  11 o'clock -> -30 deg in [-45, -15], 12 -> [-15, 15], 1 -> [15, 45]. Exact values have
+  pdof_lo_deg == pdof_hi_deg == pdof_deg.
+- Intrusion magnitudes are NASS classes (cm): 3-7, 8-14, 15-29, 30-45, 46-60, >= 61, i.e. the
+  mm intervals [30, 80), [80, 150), [150, 300), [300, 460), [460, 610), [610, inf). Less than
+  3 cm is not coded: "not intruded" rows carry 0 mm with the interval [0, 30). The point
+  value of a class is its midpoint (the lower bound for the open class); fits use the interval.
+  `INTRUSION_THRESHOLD_MM` is the coding threshold.
+- ip_intrusion_mm: instrument panel (left, centre or right) at the occupant's seat position;
+  floor_intrusion_mm: toe pan at the occupant's seat position (the thesis' LTPINTR, "toe
+  pan"); any_intrusion_mm: the largest intrusion of any component at the seat position. The
+  2000-2014 extract has only the latter (intrus_p), so its ip/floor columns are NA.
+- rib_ais_max: highest AIS severity of a rib-cage fracture (AIS 2005/08 and AIS 98 predot
+  4502xx: thorax, skeletal, rib cage); 0 for an occupant with injury records but no rib
+  fracture, or coded uninjured (MAIS 0); NA where injuries were not coded (and always in the
+  2000-2014 extract, which has no injury records).
+
+Missing or wiped columns give one `FieldDataWarning` listing what could not be derived; a
+missing join key or table, or a malformed value, is a ValueError naming file and column.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+CANONICAL_COLUMNS = [
+    "case_id",
+    "source",
+    "year",
+    "psu",
+    "caseno",
+    "vehno",
+    "occno",
+    "stratum",
+    "weight",
+    "delta_v_kmh",
+    "pdof_deg",
+    "pdof_lo_deg",
+    "pdof_hi_deg",
+    "ip_intrusion_mm",
+    "ip_intrusion_lo_mm",
+    "ip_intrusion_hi_mm",
+    "floor_intrusion_mm",
+    "floor_intrusion_lo_mm",
+    "floor_intrusion_hi_mm",
+    "any_intrusion_mm",
+    "any_intrusion_lo_mm",
+    "any_intrusion_hi_mm",
+    "age_years",
+    "seat_position",
+    "damage_plane",
+    "model_year",
+    "rollover",
+    "mais",
+    "rib_ais_max",
+]
+
+CASE_KEYS = ["PSU", "CASENO"]
+VEHICLE_KEYS = ["PSU", "CASENO", "VEHNO"]
+OCCUPANT_KEYS = ["PSU", "CASENO", "VEHNO", "OCCNO"]
+
+CLOCK_HALF_WIDTH_DEG = 15.0
+NEAR_SIDE_PDOF_DEG = (-45.0, 0.0)
+# Clock directions 10..2: a clock-coded near-side cohort (11 and 12 o'clock only) cannot
+# identify both mu and sigma, so the PDOF normal is fitted on this frontal window instead.
+FRONTAL_PDOF_WINDOW_DEG = (-75.0, 75.0)
+INTRUSION_THRESHOLD_MM = 30.0
+# NASS intrusion magnitude classes 1..6 as [lower, upper) in mm (class 6 is open-ended).
+INTRUSION_CLASS_MM = {
+    1: (30.0, 80.0),
+    2: (80.0, 150.0),
+    3: (150.0, 300.0),
+    4: (300.0, 460.0),
+    5: (460.0, 610.0),
+    6: (610.0, np.inf),
+}
+# intrus_p of the 2000-2014 extract: the classes converted to inches (README of the data).
+INTRUS_P_INCH_TO_CLASS = {2.0: 1, 4.5: 2, 9.0: 3, 15.0: 4, 21.0: 5, 24.0: 6}
+
+DRIVER_SEAT = 11
+
+
+class FieldDataWarning(UserWarning):
+    """Field data were read, but some quantities could not be derived (listed in the message)."""
+
+
+# ---- NASS 2015 SAS-format labels (nass2015formats.sas), for tables relabelled upstream ----
+
+_ROWS = ["FRONT", "SECOND", "THIRD", "FOURTH", "FIFTH"]
+SEATPOS_LABELS = {97: "UNENCLOSED AREA", 98: "OTHER SEAT"}
+for _row, _name in enumerate(_ROWS, start=1):
+    _side = " SIDE" if _name == "FRONT" else ""
+    SEATPOS_LABELS.update(
+        {
+            10 * _row + 1: f"{_name} LEFT{_side}",
+            10 * _row + 2: f"{_name} MIDDLE",
+            10 * _row + 3: f"{_name} RIGHT{_side}",
+            10 * _row + 4: f"{_name} OTHER",
+            10 * _row + 5: f"{_name} ON/IN LAP",
+            10 * _row + 9: f"UNKNOWN SEAT, {_name} ROW",
+        }
+    )
+AIS_LABELS = {
+    0: "NOT INJURED",
+    1: "MINOR INJURY",
+    2: "MODERATE INJURY",
+    3: "SERIOUS INJURY",
+    4: "SEVERE INJURY",
+    5: "CRITICAL INJURY",
+    6: "MAXIMUM INJURY",
+}
+# Codes 7 and 9 share this label; both mean "injured, severity unknown" -> NA severity.
+AIS_NA_LABELS = ("INJURED, UNK SEV", "NOT COLLECTED", "UNK IF INJURED", "NOT AIS98-COMPATIBLE")
+BODYREG_LABELS = {
+    0: "WHOLE",
+    1: "HEAD",
+    2: "FACE",
+    3: "NECK",
+    4: "THORAX",
+    5: "ABDOMEN",
+    6: "SPINE",
+    7: "UPPER EXTREMITY",
+    8: "LOWER EXTREMITY",
+    9: "UNSPECIFIED",
+}
+AGE_LABELS = {0: "LESS THAN ONE YR", 97: "97 YEARS + OVER"}
+ROLLOVER_LABELS = {0: "NO ROLLOVER", 1: "1 QUARTER TURN", 17: ">16 QTR TURNS", 98: "END-OVER-END"}
+ROLLOVER_LABELS.update({n: f"{n} QUARTER TURNS" for n in range(2, 17)})
+ROLINDIR_LABELS = {
+    0: "NO ROLLOVER",
+    1: "ROLL RIGHT - PRIMARILY ABOUT THE LONG AXIS",
+    2: "ROLL LEFT - PRIMARILY ABOUT THE LONG AXIS",
+    8: "ROLLOVER END-OVER-END",
+}
+DV_LABELS = {0: "LESS THAN 0.5KPH", 160: "159.5 KPH + OVER"}
+DV_COMPONENT_LABELS = {-160: "-159.5KPH + OVER", 0: "ZERO", 160: "159.5 KPH + OVER"}
+GAD_LABELS = {
+    "F": "FRONT",
+    "R": "RIGHT SIDE",
+    "L": "LEFT SIDE",
+    "B": "BACK/TRK BACK",
+    "T": "TOP",
+    "U": "UNDERCARRIAGE",
+}
+INLOC_LABELS = {
+    11: "FRONT ROW - LEFT",
+    12: "FRONT ROW - MIDDLE",
+    13: "FRONT ROW - RIGHT",
+    21: "SECOND ROW - LEFT",
+    22: "SECOND ROW - MIDDLE",
+    23: "SECOND ROW - RIGHT",
+    31: "THIRD ROW - LEFT",
+    32: "THIRD ROW - MIDDLE",
+    33: "THIRD ROW - RIGHT",
+    41: "FOURTH ROW - LEFT",
+    42: "FOURTH ROW - MIDDLE",
+    43: "FOURTH ROW - RIGHT",
+    51: "FIFTH ROW - LEFT",
+    52: "FIFTH ROW - MIDDLE",
+    53: "FIFTH ROW - RIGHT",
+    88: "MULTIPLE/OTHER SEVERE INTRUSIONS",
+    97: "CATASTROPHIC",
+    98: "OTH ENCLOSE AREA",
+}
+INCOMP_IP = (2, 3, 4)  # instrument panel left, centre, right
+INCOMP_TOE_PAN = (5,)
+INCOMP_LABELS = {
+    1: "STEER ASSEMBLY",
+    2: "INSTR PANEL LEFT",
+    3: "INSTR PANEL CTR",
+    4: "INSTR PANEL RT",
+    5: "TOE PAN",
+    6: "A (A1/A2)-PILLAR",
+    7: "B-PILLAR",
+    8: "C-PILLAR",
+    9: "D-PILLAR",
+    10: "SIDE PANEL- FWD OF THE A1/A2 PILLAR",
+    11: "DOOR PANEL",
+    12: "SIDE PANEL- REAR OF THE A1/A2 PILLAR",
+    13: "ROOF/CONVERT TOP",
+    14: "ROOF SIDE RAIL",
+    15: "WINDSHIELD",
+    16: "WINDSHIELD HDR",
+    17: "WINDOW FRAME",
+    18: "FLOOR PAN (INCLUDES SILL)",
+    19: "BACKLIGHT HEADER",
+    20: "FRONT SEAT BACK",
+    21: "SECOND SEAT BACK",
+    22: "THIRD SEAT BACK",
+    23: "FOURTH SEAT BACK",
+    24: "FIFTH SEAT BACK",
+    25: "SEAT CUSHION",
+    26: "BACK DOOR/PANEL",
+    27: "OTHER INTERIOR COMPONENT",
+    30: "HOOD",
+    31: "OUTSIDE SURFACE OF THIS VEH",
+    32: "OTH EXTERIOR OBJ IN THE ENVIR",
+    33: "UNK EXTERIOR OBJ",
+    34: "GRAB HANDLES",
+    35: "DOOR/FORWARD UPPER QUADRANT",
+    36: "DOOR/FORWARD LOWER QUADRANT",
+    37: "DOOR/REAR UPPER QUADRANT",
+    38: "DOOR/REAR LOWER QUADRANT",
+    41: "DOOR/UNDETERMINED LOCATION",
+    96: "MULTIPLE/OTHER SEVERE INTRUSIONS",
+    97: "CATASTROPHIC",
+    98: "INTRUSION OF EXTERIOR UNLIST COMPONENT",
+}
+INMAG_LABELS = {
+    1: "3-7 CENTIMETERS",
+    2: "8-14 CENTIMETERS",
+    3: "15-29 CENTIMETER",
+    4: "30-45 CENTIMETER",
+    5: "46-60 CENTIMETER",
+    6: "61 OR MORE CM",
+    7: "CATASTROPHIC",
+    8: "MULTIPLE/OTHER SEVERE INTRUSIONS",
+}
+PDOF_NA_LABELS = ("NON HORIZONTAL FORCE", "UNKNOWN")
+COMMON_NA_LABELS = ("UNKNOWN", "NON CDS VEHICLE", "NOT COLLECTED", "NOT COLLECTED FOR THIS OCC")
+
+
+# ---- angle and class conversions --------------------------------------------------------
+
+
+def nass_pdof_to_study_deg(pdof_nass) -> np.ndarray:
+    """NASS PDOF 0..359 deg -> (-180, 180] deg (345 -> -15); anything else -> NaN."""
+    p = np.asarray(pdof_nass, dtype=float)
+    valid = (p >= 0) & (p < 360)
+    return np.where(valid, 180.0 - np.mod(180.0 - p, 360.0), np.nan)
+
+
+def pdof_from_components_deg(dvlong_kmh, dvlat_kmh) -> np.ndarray:
+    """Study-convention PDOF from NASS DVLONG/DVLAT (see module docstring for the signs)."""
+    dvlong = np.asarray(dvlong_kmh, dtype=float)
+    dvlat = np.asarray(dvlat_kmh, dtype=float)
+    angle = np.degrees(np.arctan2(-dvlat, -dvlong)) + 0.0  # + 0.0 turns -0.0 into 0.0
+    angle = np.where(angle == -180.0, 180.0, angle)  # keep the half-open range (-180, 180]
+    return np.where((dvlong == 0) & (dvlat == 0), np.nan, angle)
+
+
+def clock_to_pdof_deg(clock) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Clock direction 1..12 -> (centre, lower, upper) in deg; 6 o'clock is [165, 195]."""
+    h = np.asarray(clock, dtype=float)
+    valid = np.isin(h, np.arange(1, 13))
+    centre = np.where(valid, nass_pdof_to_study_deg(np.mod(30.0 * h, 360.0)), np.nan)
+    return centre, centre - CLOCK_HALF_WIDTH_DEG, centre + CLOCK_HALF_WIDTH_DEG
+
+
+def clock_selection_window_deg(window_deg=NEAR_SIDE_PDOF_DEG) -> tuple[float, float]:
+    """Union of the clock intervals that overlap `window_deg` ([-45, 15] for [-45, 0]).
+
+    A clock-coded case is selected when its interval overlaps the window, so the selected
+    population, in true PDOF, is this union: the truncation of an interval-censored fit.
+    """
+    _, lo, hi = clock_to_pdof_deg(np.arange(1, 13))
+    keep = (lo < window_deg[1]) & (hi > window_deg[0])
+    return float(lo[keep].min()), float(hi[keep].max())
+
+
+def intrusion_interval_mm(class_code) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """NASS class (0 = none, 1..6, 7/8 = catastrophic/multiple) -> (point, lower, upper) mm.
+
+    Catastrophic and "multiple/other severe" intrusions are intruded with unknown magnitude:
+    [30 mm, inf). Other values -> NaN.
+    """
+    code = np.asarray(class_code, dtype=float)
+    lo = np.full(code.shape, np.nan)
+    hi = np.full(code.shape, np.nan)
+    lo[code == 0], hi[code == 0] = 0.0, INTRUSION_THRESHOLD_MM
+    for k, (a, b) in INTRUSION_CLASS_MM.items():
+        lo[code == k], hi[code == k] = a, b
+    severe = np.isin(code, (7, 8))
+    lo[severe], hi[severe] = INTRUSION_THRESHOLD_MM, np.inf
+    point = np.where(np.isfinite(hi), 0.5 * (lo + hi), lo)
+    point = np.where(code == 0, 0.0, point)
+    return point, lo, hi
+
+
+def pdof_in_window(lo_deg, hi_deg, window_deg=NEAR_SIDE_PDOF_DEG) -> np.ndarray:
+    """Exact values inside the closed window; intervals that overlap it by a positive length."""
+    lo = np.asarray(lo_deg, dtype=float)
+    hi = np.asarray(hi_deg, dtype=float)
+    exact = lo == hi
+    inside = (lo >= window_deg[0]) & (lo <= window_deg[1])
+    overlap = (lo < window_deg[1]) & (hi > window_deg[0])
+    return np.where(exact, inside, overlap) & np.isfinite(lo) & np.isfinite(hi)
+
+
+# ---- decoding of codes and labels ---------------------------------------------------------
+
+
+def _norm_label(text: str) -> str:
+    return " ".join(str(text).split()).casefold()
+
+
+def _decode(
+    values: pd.Series,
+    labels: dict,
+    where: str,
+    notes: list[str],
+    na_labels=COMMON_NA_LABELS,
+    valid=None,
+) -> pd.Series:
+    """NASS codes from a column of codes, SAS labels or a mix; returns float codes, NaN if unknown.
+
+    `labels` maps code -> label; `na_labels` are labels meaning "unknown"; `valid(codes)` says
+    which numeric codes are real values (special numeric codes such as 999 become NaN).
+    Labels that match nothing become NaN and are listed in `notes`.
+    """
+    reverse: dict[str, float | None] = {_norm_label(t): None for t in na_labels}
+    for code, label in labels.items():
+        key = _norm_label(label)
+        # a label shared by two codes cannot be mapped back
+        reverse[key] = float(code) if key not in reverse else None
+    unmatched = []
+    mapping = {}
+    for raw in pd.unique(values.dropna()):
+        if isinstance(raw, (int, float, np.integer, np.floating)):
+            mapping[raw] = float(raw)
+            continue
+        text = str(raw).strip()
+        try:
+            mapping[raw] = float(text)
+        except ValueError:
+            key = _norm_label(text)
+            if key in reverse:
+                code = reverse[key]
+                mapping[raw] = np.nan if code is None else code
+            else:
+                mapping[raw] = np.nan
+                unmatched.append(text)
+    if unmatched:
+        shown = ", ".join(repr(t) for t in sorted(unmatched)[:5])
+        more = f" and {len(unmatched) - 5} more" if len(unmatched) > 5 else ""
+        notes.append(f"{where}: unknown labels set to NA: {shown}{more}")
+    codes = values.map(mapping).astype(float)
+    if valid is not None:
+        codes = codes.where(valid(codes))
+    return codes
+
+
+def _numeric(values: pd.Series, where: str) -> pd.Series:
+    """A column that must be numeric: text that is not a number is a ValueError."""
+    out = pd.to_numeric(values, errors="coerce")
+    bad = values.notna() & out.isna()
+    if bad.any():
+        example = values[bad].iloc[0]
+        raise ValueError(f"{where}: non-numeric value {example!r} in a numeric column")
+    return out.astype(float)
+
+
+# ---- the yearly NHTSA tables ------------------------------------------------------------------
+
+
+def _find_table(directory: Path, prefix: str, table: str) -> Path | None:
+    wanted = f"{prefix}{table}.csv".casefold()
+    for path in sorted(directory.iterdir()):
+        if path.name.casefold() == wanted:
+            return path
+    return None
+
+
+def _read_table(directory: Path, prefix: str, table: str, keys: list[str], unique: bool):
+    path = _find_table(directory, prefix, table)
+    if path is None:
+        raise FileNotFoundError(f"{directory / f'{prefix}{table}.csv'}: NASS/CDS table not found")
+    frame = pd.read_csv(path, low_memory=False)
+    frame.columns = [str(c).strip().upper() for c in frame.columns]
+    for key in keys:
+        if key not in frame.columns:
+            raise ValueError(f"{path}: column {key!r}: required join key is missing")
+        frame[key] = _numeric(frame[key], f"{path}: column {key!r}")
+        if frame[key].isna().any():
+            raise ValueError(f"{path}: column {key!r}: join key has missing values")
+        frame[key] = frame[key].astype("int64")
+    if unique and frame.duplicated(keys).any():
+        raise ValueError(f"{path}: columns {keys}: join keys are not unique")
+    return frame, path
+
+
+def _column(frame: pd.DataFrame, name: str) -> pd.Series | None:
+    """The column if present and not entirely empty, else None."""
+    if name not in frame.columns or frame[name].isna().all():
+        return None
+    return frame[name]
+
+
+def _case_part(acc: pd.DataFrame, path: Path, year: int, notes: list[str]) -> pd.DataFrame:
+    if "RATWGT" not in acc.columns:
+        raise ValueError(f"{path}: column 'RATWGT': case weight is missing")
+    out = acc[CASE_KEYS].copy()
+    out["weight"] = _numeric(acc["RATWGT"], f"{path}: column 'RATWGT'")
+    if (out["weight"] < 0).any():
+        raise ValueError(f"{path}: column 'RATWGT': negative case weight")
+    if "YEAR" in acc.columns:
+        years = set(_numeric(acc["YEAR"], f"{path}: column 'YEAR'").dropna().astype(int))
+        if years - {year}:
+            raise ValueError(f"{path}: column 'YEAR': holds {sorted(years)}, expected {year}")
+    stratum = _column(acc, "PSUSTRAT")
+    if stratum is None:
+        notes.append(f"{path.name}: PSUSTRAT missing -> stratum NA")
+        out["stratum"] = pd.NA
+    else:
+        out["stratum"] = _numeric(stratum, f"{path}: column 'PSUSTRAT'")
+    return out
+
+
+def _delta_v_part(gv: pd.DataFrame, path: Path, notes: list[str]) -> pd.DataFrame:
+    out = gv[VEHICLE_KEYS].copy()
+    comps = {}
+    for name in ("DVLONG", "DVLAT"):
+        col = _column(gv, name)
+        comps[name] = (
+            None
+            if col is None
+            else _decode(
+                col,
+                DV_COMPONENT_LABELS,
+                f"{path.name} {name}",
+                notes,
+                valid=lambda c: c.abs() <= 160,  # the labels cap the components at 160
+            )
+        )
+    if comps["DVLONG"] is not None and comps["DVLAT"] is not None:
+        derived = np.hypot(comps["DVLONG"], comps["DVLAT"])
+        out["pdof_from_components_deg"] = pdof_from_components_deg(comps["DVLONG"], comps["DVLAT"])
+    else:
+        derived = pd.Series(np.nan, index=gv.index)
+        out["pdof_from_components_deg"] = np.nan
+        notes.append(f"{path.name}: DVLONG/DVLAT missing -> no delta-V from components")
+    total = _column(gv, "DVTOTAL")
+    if total is None:
+        notes.append(
+            f"{path.name}: DVTOTAL has no values -> delta_v_kmh = sqrt(DVLONG^2 + DVLAT^2)"
+        )
+        out["delta_v_kmh"] = derived
+    else:
+        dv = _decode(total, DV_LABELS, f"{path.name} DVTOTAL", notes, valid=lambda c: c >= 0)
+        out["delta_v_kmh"] = dv.where(dv.notna(), derived)
+    my = _column(gv, "MODELYR")
+    if my is None:
+        notes.append(f"{path.name}: MODELYR missing -> model_year NA")
+        out["model_year"] = np.nan
+    else:
+        out["model_year"] = _numeric(my, f"{path}: column 'MODELYR'").where(
+            lambda c: c.between(1900, 2100)
+        )
+    out["rollover"] = _rollover(gv, path, notes)
+    return out
+
+
+def _rollover(gv: pd.DataFrame, path: Path, notes: list[str]) -> pd.Series:
+    """ROLLOVER quarter turns where known; else ROLINDIR (ROLLOVER lost codes 0-9 upstream)."""
+    result = pd.Series(pd.NA, index=gv.index, dtype="boolean")
+    col = _column(gv, "ROLLOVER")
+    if col is not None:
+        turns = _decode(col, ROLLOVER_LABELS, f"{path.name} ROLLOVER", notes, ("ROLL DETAILS UNK",))
+        turns = turns.where(turns.isin(list(ROLLOVER_LABELS)))
+        result = result.mask(turns.notna(), turns > 0)
+    direction = _column(gv, "ROLINDIR")
+    if direction is not None:
+        code = _decode(
+            direction, ROLINDIR_LABELS, f"{path.name} ROLINDIR", notes, ("UNKNOWN ROLL DIR",)
+        )
+        code = code.where(code.isin(list(ROLINDIR_LABELS)))
+        fill = result.isna() & code.notna()
+        if col is not None and fill.any():
+            notes.append(
+                f"{path.name}: ROLLOVER mostly NA -> rollover from ROLINDIR for {fill.sum()}"
+            )
+        result = result.mask(fill, code > 0)
+    if col is None and direction is None:
+        notes.append(f"{path.name}: ROLLOVER and ROLINDIR missing -> rollover NA")
+    return result.astype("boolean")
+
+
+def _exterior_part(ve: pd.DataFrame, path: Path, notes: list[str]) -> pd.DataFrame:
+    out = ve[VEHICLE_KEYS].copy()
+    gad = _column(ve, "GAD1")
+    if gad is None:
+        notes.append(f"{path.name}: GAD1 missing -> damage_plane NA")
+        out["damage_plane"] = pd.NA
+    else:
+        reverse = {_norm_label(v): k for k, v in GAD_LABELS.items()}
+        text = gad.astype("string").str.strip()
+        letter = text.map(
+            lambda t: t.upper() if len(t) == 1 else reverse.get(_norm_label(t)),
+            na_action="ignore",
+        )
+        out["damage_plane"] = letter.where(letter.isin(list(GAD_LABELS))).astype("string")
+    pdof = _column(ve, "PDOF1")
+    if pdof is None:
+        out["pdof_nass_deg"] = np.nan
+    else:
+        codes = _decode(
+            pdof, {}, f"{path.name} PDOF1", notes, PDOF_NA_LABELS, valid=lambda c: c < 360
+        )
+        out["pdof_nass_deg"] = nass_pdof_to_study_deg(codes)
+    return out
+
+
+def _occupant_part(oa: pd.DataFrame, path: Path, notes: list[str]) -> pd.DataFrame:
+    out = oa[OCCUPANT_KEYS].copy()
+    seat = _column(oa, "SEATPOS")
+    if seat is None:
+        notes.append(f"{path.name}: SEATPOS missing -> seat_position NA")
+        out["seat_position"] = np.nan
+    else:
+        out["seat_position"] = _decode(seat, SEATPOS_LABELS, f"{path.name} SEATPOS", notes)
+    age = _column(oa, "AGE")
+    if age is None:
+        notes.append(f"{path.name}: AGE missing -> age_years NA")
+        out["age_years"] = np.nan
+    else:
+        out["age_years"] = _decode(
+            age, AGE_LABELS, f"{path.name} AGE", notes, valid=lambda c: c.between(0, 97)
+        )
+    mais_name = "MAIS08" if _column(oa, "MAIS08") is not None else "MAIS"
+    mais = _column(oa, mais_name)
+    if mais is None:
+        notes.append(f"{path.name}: MAIS08/MAIS missing -> mais NA")
+        out["mais"] = np.nan
+    else:
+        out["mais"] = _decode(
+            mais, AIS_LABELS, f"{path.name} {mais_name}", notes, AIS_NA_LABELS, lambda c: c <= 6
+        )
+    return out
+
+
+def _rib_part(oi: pd.DataFrame, path: Path, notes: list[str]) -> pd.DataFrame:
+    """Per occupant with injury records: highest rib-cage fracture AIS (0 = none)."""
+    versions = [
+        ("REGION08", "STRTYP08", "STRSPC08", "AIS08"),  # AIS 2005 update 2008
+        ("REGION90", "STRUTYPE", "STRUSPEC", "AIS"),  # AIS 98
+    ]
+    is_rib = pd.Series(False, index=oi.index)
+    severity = pd.Series(np.nan, index=oi.index)
+    coded = pd.Series(False, index=oi.index)
+    for region_col, type_col, spec_col, ais_col in versions:
+        cols = [_column(oi, c) for c in (region_col, type_col, spec_col, ais_col)]
+        if any(c is None for c in cols):
+            continue
+        region = _decode(cols[0], BODYREG_LABELS, f"{path.name} {region_col}", notes)
+        kind = _numeric(cols[1], f"{path}: column {type_col!r}")
+        spec = _numeric(cols[2], f"{path}: column {spec_col!r}")
+        ais = _numeric(cols[3], f"{path}: column {ais_col!r}").where(lambda c: c.between(1, 6))
+        use = ~coded & region.notna() & kind.notna() & spec.notna()
+        # predot 4-5-02: thorax, skeletal, rib cage (AIS 98 and AIS 2005/08 alike)
+        rib = (region == 4) & (kind == 5) & (spec == 2)
+        is_rib = is_rib.where(~use, rib)
+        severity = severity.where(~use, ais)
+        coded |= use
+    if not coded.any():
+        notes.append(f"{path.name}: no AIS body region/structure codes -> rib_ais_max NA")
+    frame = oi[OCCUPANT_KEYS].copy()
+    frame["rib_ais"] = np.where(is_rib, severity, 0.0)
+    frame.loc[is_rib & severity.isna(), "rib_ais"] = np.nan  # rib fracture, severity unknown
+    frame.loc[~coded, "rib_ais"] = np.nan
+    grouped = frame.groupby(OCCUPANT_KEYS)["rib_ais"]
+    # a rib fracture of unknown severity makes the maximum unknown
+    rib_max = grouped.max().where(grouped.count() == grouped.size())
+    return rib_max.rename("rib_ais_max").reset_index()
+
+
+def _interior_part(vi: pd.DataFrame, path: Path, notes: list[str]) -> pd.DataFrame:
+    """Long table of coded intrusions: vehicle keys, inloc, incomp, class interval (mm)."""
+    slots = sorted(
+        int(m.group(1)) for c in vi.columns if (m := re.fullmatch(r"INLOC(\d+)", c)) is not None
+    )
+    parts = []
+    for k in slots:
+        names = [f"INLOC{k}", f"INCOMP{k}", f"INMAG{k}"]
+        if any(n not in vi.columns for n in names):
+            notes.append(f"{path.name}: intrusion slot {k} incomplete -> skipped")
+            continue
+        part = vi[VEHICLE_KEYS].copy()
+        part["inloc"] = _decode(vi[names[0]], INLOC_LABELS, f"{path.name} {names[0]}", notes)
+        part["incomp"] = _decode(vi[names[1]], INCOMP_LABELS, f"{path.name} {names[1]}", notes)
+        mag = _decode(vi[names[2]], INMAG_LABELS, f"{path.name} {names[2]}", notes)
+        # an intrusion entry whose magnitude is unknown is intruded, magnitude >= 3 cm
+        _, lo, hi = intrusion_interval_mm(mag.fillna(7).where(mag.between(1, 8), 7))
+        part["lo_mm"], part["hi_mm"] = lo, hi
+        parts.append(part[part["inloc"].notna()])
+    if not slots:
+        notes.append(f"{path.name}: no INLOC/INCOMP/INMAG columns -> intrusions NA")
+    cols = VEHICLE_KEYS + ["inloc", "incomp", "lo_mm", "hi_mm"]
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=cols)
+
+
+def _intrusion_columns(
+    occupants: pd.DataFrame, entries: pd.DataFrame, inspected: pd.DataFrame, name: str, comps
+) -> pd.DataFrame:
+    """Largest intrusion at each occupant's seat position (components `comps`, None = any)."""
+    sel = entries if comps is None else entries[entries["incomp"].isin(comps)]
+    # the maximum of interval-censored values lies in [max of lowers, max of uppers]
+    worst = sel.groupby(VEHICLE_KEYS + ["inloc"])[["lo_mm", "hi_mm"]].max().reset_index()
+    worst = worst.rename(columns={"inloc": "seat_position"})
+    merged = occupants[VEHICLE_KEYS + ["seat_position"]].merge(
+        worst, on=VEHICLE_KEYS + ["seat_position"], how="left"
+    )
+    known = occupants[VEHICLE_KEYS].merge(inspected, on=VEHICLE_KEYS, how="left")["inspected"]
+    known = known.fillna(False).to_numpy(dtype=bool)
+    lo = np.array(merged["lo_mm"], dtype=float)  # copies: written below
+    hi = np.array(merged["hi_mm"], dtype=float)
+    none = known & np.isnan(lo)
+    lo[none], hi[none] = 0.0, INTRUSION_THRESHOLD_MM
+    lo[~known], hi[~known] = np.nan, np.nan
+    point = np.where(np.isfinite(hi), 0.5 * (lo + hi), lo)
+    point[none] = 0.0
+    return pd.DataFrame(
+        {f"{name}_mm": point, f"{name}_lo_mm": lo, f"{name}_hi_mm": hi}, index=occupants.index
+    )
+
+
+def _warn(notes: list[str], table: pd.DataFrame, source: str) -> None:
+    for col in ("delta_v_kmh", "pdof_deg", "age_years", "ip_intrusion_mm", "rib_ais_max"):
+        missing = table[col].isna().mean() if len(table) else 0.0
+        if missing > 0.5:
+            notes.append(f"{col}: {100 * missing:.1f} % of occupants NA")
+    if notes:
+        warnings.warn(
+            FieldDataWarning(f"{source}: could not derive everything: " + "; ".join(notes)),
+            stacklevel=3,
+        )
+
+
+def _finish(table: pd.DataFrame) -> pd.DataFrame:
+    for col in ("year", "psu", "caseno", "vehno", "occno", "stratum", "seat_position"):
+        table[col] = table[col].astype("Int64")
+    for col in ("model_year", "mais", "rib_ais_max"):
+        table[col] = table[col].round().astype("Int64")
+    table["rollover"] = table["rollover"].astype("boolean")
+    table["damage_plane"] = table["damage_plane"].astype("string")
+    table["case_id"] = (
+        table["year"].astype("string")
+        + "-"
+        + table["psu"].astype("string")
+        + "-"
+        + table["caseno"].astype("string")
+        + "-"
+        + table["vehno"].astype("string")
+        + "-"
+        + table["occno"].astype("string")
+    )
+    return table[CANONICAL_COLUMNS].reset_index(drop=True)
+
+
+def read_cds_yearly(directory: str | Path, year: int, prefix: str = "cds2015_") -> pd.DataFrame:
+    """One NASS/CDS year (NHTSA tables `<prefix><table>.csv`) -> canonical occupant table.
+
+    Tables: accident, gv, ve, oa, oi (required) and vi (optional, intrusions). Occupants (OA)
+    are joined to their case (ACCIDENT), vehicle (GV, VE, VI) and injuries (OI).
+    """
+    directory = Path(directory)
+    notes: list[str] = []
+    acc, acc_path = _read_table(directory, prefix, "accident", CASE_KEYS, unique=True)
+    gv, gv_path = _read_table(directory, prefix, "gv", VEHICLE_KEYS, unique=True)
+    ve, ve_path = _read_table(directory, prefix, "ve", VEHICLE_KEYS, unique=True)
+    oa, oa_path = _read_table(directory, prefix, "oa", OCCUPANT_KEYS, unique=True)
+    oi, oi_path = _read_table(directory, prefix, "oi", OCCUPANT_KEYS, unique=False)
+
+    table = _occupant_part(oa, oa_path, notes)
+    table = table.merge(_case_part(acc, acc_path, year, notes), on=CASE_KEYS, how="left")
+    table = table.merge(_delta_v_part(gv, gv_path, notes), on=VEHICLE_KEYS, how="left")
+    table = table.merge(_exterior_part(ve, ve_path, notes), on=VEHICLE_KEYS, how="left")
+    table = table.merge(_rib_part(oi, oi_path, notes), on=OCCUPANT_KEYS, how="left")
+    if table["weight"].isna().any():
+        raise ValueError(f"{oa_path}: columns {CASE_KEYS}: occupants without an ACCIDENT case")
+
+    # PDOF1 where it survived, else the direction of the delta-V components
+    exact = table["pdof_nass_deg"].where(
+        table["pdof_nass_deg"].notna(), table["pdof_from_components_deg"]
+    )
+    if table["pdof_nass_deg"].isna().all():
+        notes.append(f"{ve_path.name}: PDOF1 has no values -> pdof_deg from DVLONG/DVLAT")
+    table["pdof_deg"] = table["pdof_lo_deg"] = table["pdof_hi_deg"] = exact.astype(float)
+
+    # coded uninjured occupants have no injury records but certainly no rib fracture
+    table["rib_ais_max"] = table["rib_ais_max"].where(
+        table["rib_ais_max"].notna() | (table["mais"] != 0), 0.0
+    )
+
+    vi_path = _find_table(directory, prefix, "vi")
+    if vi_path is None:
+        notes.append(f"{prefix}vi.csv not found -> intrusions NA")
+        for name in ("ip_intrusion", "floor_intrusion", "any_intrusion"):
+            for suffix in ("_mm", "_lo_mm", "_hi_mm"):
+                table[name + suffix] = np.nan
+    else:
+        vi, vi_path = _read_table(directory, prefix, "vi", VEHICLE_KEYS, unique=True)
+        entries = _interior_part(vi, vi_path, notes)
+        inspected = vi[VEHICLE_KEYS].assign(inspected=True)
+        for name, comps in (
+            ("ip_intrusion", INCOMP_IP),
+            ("floor_intrusion", INCOMP_TOE_PAN),
+            ("any_intrusion", None),
+        ):
+            cols = _intrusion_columns(table, entries, inspected, name, comps)
+            table = pd.concat([table, cols], axis=1)
+
+    table["year"] = year
+    table["source"] = f"{prefix}*.csv {year}"
+    table = table.rename(columns={"PSU": "psu", "CASENO": "caseno", "VEHNO": "vehno"})
+    table = table.rename(columns={"OCCNO": "occno"})
+    _warn(notes, table, str(directory / f"{prefix}*.csv"))
+    return _finish(table)
+
+
+# ---- the occupant-level 2000-2014 extract ----------------------------------------------------
+
+OCCUPANT_FILE_COLUMNS = [
+    "gyear",
+    "psu",
+    "caseno",
+    "vehno",
+    "occno",
+    "ratwgt",
+    "mais",
+    "dvtotal",
+    "intrus_p",
+    "age",
+    "seatpos",
+    "rollover",
+    "cdc_typ",
+    "pdo1",
+    "modelyr",
+]
+
+
+def read_cds_occupants(path: str | Path) -> pd.DataFrame:
+    """`cds_occupants_2000_2014.csv` (front-outboard occupants) -> canonical occupant table.
+
+    pdo1 is a clock direction (interval-censored PDOF); intrus_p, the largest intrusion at the
+    occupant's position of any component, fills any_intrusion_* only (ip/floor stay NA).
+    """
+    path = Path(path)
+    raw = pd.read_csv(path, low_memory=False)
+    for col in OCCUPANT_FILE_COLUMNS:
+        if col not in raw.columns:
+            raise ValueError(f"{path}: column {col!r} is missing")
+    num = {
+        c: _numeric(raw[c], f"{path}: column {c!r}")
+        for c in OCCUPANT_FILE_COLUMNS
+        if c != "cdc_typ"
+    }
+    for col in ("gyear", "psu", "caseno", "vehno", "occno"):
+        if num[col].isna().any():
+            raise ValueError(f"{path}: column {col!r}: key has missing values")
+    if (num["ratwgt"] < 0).any() or num["ratwgt"].isna().any():
+        raise ValueError(f"{path}: column 'ratwgt': missing or negative case weight")
+    clock = num["pdo1"]
+    if not clock.dropna().isin(range(1, 13)).all():
+        raise ValueError(f"{path}: column 'pdo1': clock direction outside 1..12")
+    intrusion = num["intrus_p"]
+    known_inches = [0.0, *INTRUS_P_INCH_TO_CLASS]
+    if not intrusion.dropna().isin(known_inches).all():
+        bad = intrusion[~intrusion.isin(known_inches) & intrusion.notna()].iloc[0]
+        raise ValueError(f"{path}: column 'intrus_p': {bad!r} is not one of {known_inches}")
+    if not num["mais"].dropna().between(0, 9).all():
+        raise ValueError(f"{path}: column 'mais': values outside 0..9")
+
+    table = pd.DataFrame({c: num[c] for c in ("psu", "caseno", "vehno", "occno")}, index=raw.index)
+    table["year"] = num["gyear"]
+    table["source"] = path.name
+    table["stratum"] = pd.NA  # the extract carries no PSU stratum
+    table["weight"] = num["ratwgt"]
+    table["delta_v_kmh"] = num["dvtotal"].where(num["dvtotal"] >= 0)
+    centre, lo, hi = clock_to_pdof_deg(clock)
+    table["pdof_deg"], table["pdof_lo_deg"], table["pdof_hi_deg"] = centre, lo, hi
+    for name in ("ip_intrusion", "floor_intrusion"):
+        for suffix in ("_mm", "_lo_mm", "_hi_mm"):
+            table[name + suffix] = np.nan
+    code = intrusion.map(lambda v: 0 if v == 0 else INTRUS_P_INCH_TO_CLASS.get(v, np.nan))
+    point, lo, hi = intrusion_interval_mm(code)
+    table["any_intrusion_mm"], table["any_intrusion_lo_mm"] = point, lo
+    table["any_intrusion_hi_mm"] = hi
+    table["age_years"] = num["age"].where(num["age"].between(0, 97))
+    table["seat_position"] = num["seatpos"]
+    plane = raw["cdc_typ"].astype("string").str.strip().str[0].str.upper()
+    table["damage_plane"] = plane.where(plane.isin(list(GAD_LABELS)))
+    table["model_year"] = num["modelyr"].where(num["modelyr"].between(1900, 2100))
+    turns = num["rollover"]
+    table["rollover"] = pd.array(
+        np.where(turns.isna() | (turns == 99), None, turns > 0), dtype="boolean"
+    )
+    table["mais"] = num["mais"].where(num["mais"] <= 6)
+    table["rib_ais_max"] = np.nan  # no injury records in this extract
+    return _finish(table)
+
+
+# ---- the thesis selection --------------------------------------------------------------------
+
+
+def select_thesis_cohort(
+    cases: pd.DataFrame,
+    years: tuple[int, int] = (2000, 2012),
+    min_model_year: int = 2000,
+    pdof_window_deg: tuple[float, float] = NEAR_SIDE_PDOF_DEG,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Iraeus 2015 selection -> (selected cases, cohort flow with step, n, weighted_n).
+
+    Case years, model year 2000+, frontal damage (GAD1 = F), driver (seat 11), near-side
+    PDOF (exact values in [-45, 0]; clock intervals overlapping it, i.e. 11 and 12 o'clock),
+    non-rollover, WinSMASH delta-V present, age present. Unknown values fail a step.
+    """
+    needed = [
+        "year",
+        "model_year",
+        "damage_plane",
+        "seat_position",
+        "pdof_lo_deg",
+        "pdof_hi_deg",
+        "rollover",
+        "delta_v_kmh",
+        "age_years",
+        "weight",
+    ]
+    for col in needed:
+        if col not in cases.columns:
+            raise ValueError(f"case table: column {col!r} is missing")
+    lo_deg, hi_deg = pdof_window_deg
+    steps = [
+        ("all occupants", pd.Series(True, index=cases.index)),
+        (f"case year {years[0]}-{years[1]}", cases["year"].between(*years)),
+        (f"model year >= {min_model_year}", cases["model_year"] >= min_model_year),
+        ("frontal damage (GAD1 = F)", cases["damage_plane"] == "F"),
+        (f"driver (seat position {DRIVER_SEAT})", cases["seat_position"] == DRIVER_SEAT),
+        (
+            f"PDOF {lo_deg:g}..{hi_deg:g} deg",
+            pd.Series(
+                pdof_in_window(cases["pdof_lo_deg"], cases["pdof_hi_deg"], pdof_window_deg),
+                index=cases.index,
+            ),
+        ),
+        ("non-rollover", cases["rollover"] == False),  # noqa: E712 -- NA must fail the step
+        ("delta-V present", cases["delta_v_kmh"].notna() & (cases["delta_v_kmh"] > 0)),
+        ("age present", cases["age_years"].notna()),
+    ]
+    keep = pd.Series(True, index=cases.index)
+    rows = []
+    for step, mask in steps:
+        keep &= mask.fillna(False).astype(bool)
+        rows.append(
+            {"step": step, "n": int(keep.sum()), "weighted_n": float(cases["weight"][keep].sum())}
+        )
+    return cases[keep].reset_index(drop=True), pd.DataFrame(rows)
