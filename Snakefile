@@ -25,6 +25,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/risk.smk"
 include: "workflow/rules/pulse.smk"
 include: "workflow/rules/fitting.smk"
+include: "workflow/rules/simulate.smk"
 
 
 rule validate:
@@ -34,6 +35,7 @@ rule validate:
         rules.figures.input,
         rules.weibull_fit.output,
         rules.pulse_analysis.output,
+        rules.simulate.input,
         rules.fit_field.output if config["field_data"]["nass_dir"] else [],
 
 

@@ -38,8 +38,11 @@ pulse:
   library_seed: 2015
   n_eigvecs: 10
 
-# Simulation batch size: samples per job (one pybullet client per job).
+# Simulation batch size: samples per job (one pybullet client per job). A sample's result does
+# not depend on the batch it runs in.
 batch_size: 50
+# Buck, occupant, restraint and solver settings of the pybullet model.
+buck_file: config/buck.yaml
 
 # Inputs. Relative paths are relative to the working directory (the repository root).
 parameters_file: config/parameters.yaml

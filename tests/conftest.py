@@ -28,6 +28,7 @@ def catalogue():
 def make_workdir(path: Path) -> Path:
     """A working directory holding copies of config/ and the test config (paths made absolute)."""
     shutil.copytree(REPO / "config", path / "config")
+    shutil.copytree(REPO / "resources", path / "resources")
     test_config = yaml.safe_load((REPO / "tests" / "config" / "config.yaml").read_text())
     nass_dir = test_config.get("field_data", {}).get("nass_dir")
     if nass_dir:

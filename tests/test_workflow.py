@@ -46,6 +46,13 @@ def test_end_to_end_validate(finished_workdir):
     assert bolt.loc[0, "mean_stress_mpa"] == pytest.approx(1.03, abs=0.01)
     for figure in ("results/design/marginals.png", "results/figures/fig02_bolt_monte_carlo.png"):
         assert (finished_workdir / figure).stat().st_size > 10_000
+    # every sample ran through the buck; failed runs would be kept with their status
+    peaks = pd.read_parquet(finished_workdir / "results/simulation/peaks.parquet")
+    assert peaks["sample"].tolist() == list(range(24))
+    assert (peaks["status"] == "ok").mean() >= 0.9
+    assert peaks.loc[peaks.status == "ok", "shoulder_belt_force_kn"].gt(0.5).all()
+    counts = pd.read_csv(finished_workdir / "results/simulation/status_counts.csv")
+    assert counts["n_samples"].sum() == 24
     # the field path runs on the real NASS/CDS files the test config points at
     flow = pd.read_csv(finished_workdir / "results/fitting/cohort_flow.csv")
     assert flow["n"].iloc[0] == 32644 and flow["n"].is_monotonic_decreasing

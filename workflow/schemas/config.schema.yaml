@@ -31,6 +31,7 @@ properties:
       library_seed: {type: integer, minimum: 0}
       n_eigvecs: {type: integer, minimum: 3, maximum: 20}
   batch_size: {type: integer, minimum: 1}
+  buck_file: {type: string, default: config/buck.yaml}
   parameters_file: {type: string}
   fitted_parameters_file: {type: string, default: results/fitting/fitted_parameters.yaml}
   field_data:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from . import __version__, cli_risk
+from . import __version__, cli_risk, cli_run_case
 from .parameters import load_parameter_catalogue
 from .schema_check import ConfigError
 from .settings import load_config
@@ -65,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("--config", default="config/config.yaml", help="study settings file")
     info.set_defaults(func=run_info)
     cli_risk.register(subparsers)
+    cli_run_case.register(subparsers)
     return parser
 
 

@@ -1,0 +1,74 @@
+"""Benchmark: median wall time per buck sample vs bare pybullet stepping of the same world.
+
+Samples: an LHS design over the whole catalogue (stochbuck.design). Floor: the same bodies and
+links (one sample's world, built once) stepped with bare stepSimulation for the same number of
+steps as the median sample, in the same process. Last line:
+median_s_per_sample=<x> floor_s=<y> ratio=<x/y>
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "workflow" / "scripts"))
+
+from stochbuck.buck import load_buck_config, run_sample  # noqa: E402
+from stochbuck.buck.kinematics import buck_motion, end_time_s  # noqa: E402
+from stochbuck.buck.run import SETTLE_SAMPLE, _Model, settled_state  # noqa: E402
+from stochbuck.buck.world import new_client  # noqa: E402
+from stochbuck.design import sample_design  # noqa: E402
+from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
+from stochbuck.pulse import load_pulse_basis  # noqa: E402
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--n-samples", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=2015)
+    args = parser.parse_args()
+    cfg = load_buck_config(REPO / "config" / "buck.yaml")
+    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
+    design = sample_design(catalogue, args.n_samples, args.seed)
+    client = new_client()
+    settled_state(client, cfg)  # settle once, outside the timings (cached per process)
+    times, steps, statuses = [], [], []
+    dt = cfg["solver"]["time_step_s"]
+    for row in design.to_dict("records"):
+        start = time.perf_counter()
+        result = run_sample(row, cfg, basis, client=client)
+        times.append(time.perf_counter() - start)
+        steps.append(int(round(end_time_s(row["duration_ms"], cfg["solver"]) / dt)))
+        statuses.append(result.status)
+    median = float(np.median(times))
+    n_steps = int(np.median(steps))
+
+    motion = buck_motion(SETTLE_SAMPLE, basis, dt, 0.01, with_pulse=False)
+    model = _Model(client, cfg, SETTLE_SAMPLE, motion)
+    model.occupant.set_state(settled_state(client, cfg))
+    model.attach_grips(cfg["steering"]["grip_force_n"])
+    start = time.perf_counter()
+    for _ in range(n_steps):
+        client.stepSimulation()
+    floor = time.perf_counter() - start
+    client.disconnect()
+    n_ok = sum(s == "ok" for s in statuses)
+    print(f"samples={len(times)} ok={n_ok} time_step_s={dt} median_steps={n_steps}")
+    print(f"per-sample s: min={min(times):.3f} median={median:.3f} max={max(times):.3f}")
+    print(
+        f"bare stepSimulation us/step={floor / n_steps * 1e6:.1f}; "
+        f"full model us/step={median / n_steps * 1e6:.1f}"
+    )
+    for s in sorted(set(statuses) - {"ok"}):
+        print(f"status: {s}")
+    print(f"median_s_per_sample={median:.4f} floor_s={floor:.4f} ratio={median / floor:.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,218 @@
+# Vehicle buck, restraints, occupant and solver settings for the pybullet surrogate (issue 3).
+#
+# Frame: buck (vehicle) frame, x forward, y left (outboard for the left-hand-drive driver), z up,
+# origin at the driver's H-point (SgRP). Lengths in mm, angles in deg, forces in kN, masses in kg
+# (the loader converts to SI). "published" = a number from a cited source; "chosen" = a project
+# choice with the reasoning next to it. docs/buck.md describes the model.
+
+pulse_basis_file: resources/pulse_basis_lumped_mass.csv
+
+solver:
+  time_step_s: 1.0e-4            # chosen: stable with the stiffest contacts (rim, door) below
+  solver_iterations: 30          # chosen: sequential-impulse iterations per step
+  settle_time_s: 0.30            # chosen: occupant settles under gravity before the pulse
+  post_pulse_time_s: 0.03        # chosen: simulate 30 ms past the pulse end ...
+  min_end_time_s: 0.14           # ... but at least 140 ms (peak chest load ~ 60-120 ms) ...
+  max_end_time_s: 0.20           # ... and at most 200 ms
+  interior_update_interval_steps: 5   # chosen: kinematic interior pose refreshed every 0.5 ms
+  monitor_interval_steps: 5      # contact queries and failure checks every 0.5 ms
+  record_interval_s: 1.0e-3      # time histories stored at 1 ms
+  max_penetration_mm: 80.0       # chosen: deeper contact = numerical failure
+  max_speed_mps: 60.0            # chosen: any link faster than this relative to the buck = blow-up
+
+buck_motion:
+  # Pulse applied as a uniform inertial (d'Alembert) field in a frame that translates with the
+  # H-point but does not rotate: pybullet gravity = g - a_H(t). Yaw turns the kinematic interior
+  # about the vertical axis through the H-point (chosen axis; the thesis does not state it).
+  gravity_mps2: 9.81
+  # Vertical yaw axis (buck x, y). Chosen at the resting thorax: the thesis describes the
+  # interior turning under the occupant (the airbag follows the occupant's outboard motion);
+  # with the axis there the occupant's own position has no transport term and the pulse, given
+  # at this point, needs no rotational correction.
+  yaw_axis_mm: [-200.0, 0.0]
+  ip_intrusion_profile:          # chosen: LPINTR is the left-IP value; the three beam points get
+    y_left_mm: 400.0             #   fractions of it (near-side intrusion is largest at the door)
+    y_mid_mm: -375.0             #   vehicle centreline (Macey & Wardle W20 ~ 350-375 mm)
+    y_right_mm: -1150.0          #   passenger side
+    fraction_left: 1.0
+    fraction_mid: 0.4
+    fraction_right: 0.0
+  # Intrusion grows in proportion to the vehicle's crush (its displacement relative to free flight),
+  # normalised to 1 at the pulse end (chosen: intrusion is driven by crush of the front structure).
+
+interior:
+  default_friction: 0.2          # published: thesis default contact friction
+  seat_cushion:
+    top_point_mm: [0.0, 0.0, -105.0]   # H-point ~100 mm above the compressed cushion (SAE manikin)
+    angle_deg: 14.0              # chosen: cushion front raised (anti-submarining ramp)
+    length_mm: 520.0
+    rear_x_mm: -220.0
+    width_mm: 500.0
+    thickness_mm: 120.0
+    stiffness_kn_per_m: 40.0     # chosen: foam + flesh ~ 50 mm under crash-type load (Macey & Wardle)
+    damping_kns_per_m: 1.5
+  seat_back:
+    angle_deg: 25.0              # published: torso angle 25 deg (EU seat rules); A40 22-24 deg
+    offset_behind_torso_line_mm: 118.0   # chosen: back surface of the trunk segments
+    bottom_mm: -60.0             # along the torso line from the H-point
+    top_mm: 640.0
+    width_mm: 500.0
+    thickness_mm: 100.0
+    stiffness_kn_per_m: 30.0     # chosen: seat back foam, softer than the cushion
+    damping_kns_per_m: 1.0
+  head_rest:
+    gap_mm: 60.0                 # chosen: head to head-rest backset
+    stiffness_kn_per_m: 20.0
+    damping_kns_per_m: 0.5
+  floor:
+    top_z_mm: -275.0             # published: H30 250-275 mm (Macey & Wardle), 270 mm UMTRI
+    x_range_mm: [300.0, 1100.0]
+  toe_pan:
+    x_at_floor_mm: 960.0         # chosen: toe board ahead of the ball of the foot
+    angle_deg: 45.0
+  knee_bolster:
+    knee_gap_mm: 200.0           # published: knee to bolster ~200 mm (Atkinson et al. 2009-01-0390)
+    face_tilt_deg: 35.0          # chosen: gives the published 67 deg femur-to-bolster angle
+    z_range_mm: [-80.0, 280.0]
+    width_mm: 560.0
+    damping_kns_per_m: 1.0       # chosen; stiffness is knee_stiffness_kn_per_100mm (Table 5)
+  upper_ip:
+    x_front_face_mm: 700.0       # chosen: dash face ahead of the wheel
+    z_range_mm: [280.0, 560.0]
+    stiffness_kn_per_m: 400.0    # chosen: stiff dashboard
+  door:
+    y_trim_mm: 390.0             # derived: W3/2 - W20 = 1475/2 - 350 (Macey & Wardle, medium car)
+    x_range_mm: [-600.0, 800.0]
+    z_range_mm: [-150.0, 560.0]  # waist line ~560 mm above the H-point (chosen)
+    stiffness_kn_per_m: 150.0    # chosen: padded trim over the inner door panel
+    damping_kns_per_m: 2.0
+  arm_rest:
+    protrusion_mm: 60.0          # chosen: arm rest standing proud of the trim
+    z_range_mm: [200.0, 280.0]   # chosen: at the height of the lower ribs (thesis mechanism II)
+    x_range_mm: [-350.0, 300.0]
+    stiffness_kn_per_m: 200.0
+    damping_kns_per_m: 2.0
+  b_pillar:
+    x_range_mm: [-470.0, -350.0]
+    y_inner_mm: 400.0
+    z_range_mm: [-200.0, 900.0]
+
+steering:
+  hub_mm: [280.0, 0.0, 420.0]    # derived: H17 ~ 650-700 mm above heel, L6 550 mm (UMTRI); gives
+                                 # ~360 mm sternum-to-hub along the column (IIHS: >= 254 mm)
+  column_angle_deg: 23.0         # chosen: typical column angle to the horizontal
+  column_mount_distance_mm: 450.0  # pivot of steering_rotation_deg, along the column from the hub
+  rim_radius_mm: 190.0
+  rim_tube_radius_mm: 16.0
+  rim_segments: 12
+  rim_pivot_below_hub_mm: 60.0   # chosen: pivot below the spoke root (thesis: lower-rim pivot)
+  rim_full_deformation_mm: 60.0  # chosen: lower-rim travel at normalised deformation 1
+  # Normalised rim force vs normalised deformation: progressive, ~3x at full deformation (thesis).
+  rim_curve_x: [0.0, 0.05, 0.5, 1.0]
+  rim_curve_force: [0.0, 1.0, 1.6, 3.0]
+  rim_damping_nms_per_rad: 5.0
+  column_stroke_max_mm: 100.0    # chosen: typical energy-absorbing stroke
+  column_mass_kg: 3.0
+  wheel_mass_kg: 2.5
+  rim_stiffness_kn_per_m: 300.0  # chosen: contact stiffness of the rim tube
+  grip_force_n: 150.0            # chosen: hands held on the rim up to this force per axis
+
+airbag:
+  nominal_radius_mm: 350.0       # published (thesis)
+  nominal_volume_l: 57.0         # published (thesis)
+  peak_pressure_bar: 1.45        # published: absolute peak of free deployment (read as absolute)
+  inflation_time_ms: 30.0        # chosen: driver bags deploy in ~30-50 ms (Autoliv data)
+  depth_factor: 1.5              # chosen: face depth = factor x volume / (pi r^2) (pillow shape)
+  vent_area_mm2: 1500.0          # chosen: two ~31 mm vents
+  vent_discharge_coefficient: 0.6
+  gas_rt_j_per_kg: 2.0e5         # chosen: hot inflator gas, isothermal
+  atmospheric_pressure_bar: 1.013
+  edge_softening_mm: 40.0        # contact fades out over this band at the bag edge
+  friction_slip_speed_mps: 0.05  # regularisation of Coulomb friction on the bag face
+  # Occupant contact spheres: link, centre in the link frame (mm), radius (mm).
+  contact_spheres:
+    - {link: head, centre_mm: [10.0, 0.0, 0.0], radius_mm: 95.0}
+    - {link: thorax, centre_mm: [0.0, 0.0, 55.0], radius_mm: 110.0}
+    - {link: thorax, centre_mm: [0.0, 0.0, -55.0], radius_mm: 110.0}
+
+belt:
+  webbing_strain_at_10kn: 0.08   # published: 8 % at 10 kN (thesis)
+  webbing_damping_time_s: 0.002  # chosen: strain-rate damping (loading hysteresis)
+  retractor_mm: [-330.0, 380.0, -150.0]   # chosen: foot of the B-pillar
+  d_ring_mm: [-320.0, 340.0, 620.0]       # chosen: upper anchorage on the B-pillar, above and
+                                          # behind the shoulder (ECE R14 zone 530 mm up the torso)
+  buckle_mm: [-90.0, -200.0, -120.0]      # chosen: lap angle 53 deg (FMVSS 210: 30-75 deg), ECE R14
+  outboard_anchor_mm: [-120.0, 210.0, -160.0]  # >= 350 mm apart, >= 120 mm from the centre plane
+  spool_webbing_mm: 300.0        # chosen: webbing on the spool that stretches with the R segment
+  d_ring_friction: 0.1           # chosen: low-friction turning loop (not a thesis parameter)
+  comfort_tension_n: 5.0
+  # Routing points where the webbing lies on the body (link frame, mm). Thorax frame: x normal to
+  # the torso line (forward), z along it (up); pelvis frame: buck axes at the H-point.
+  shoulder_points:
+    - {link: thorax, point_mm: [70.0, 90.0, 95.0]}     # over the outboard clavicle
+    - {link: thorax, point_mm: [90.0, -95.0, -80.0]}   # lower inboard ribs
+  lap_points:
+    - {link: pelvis, point_mm: [85.0, -130.0, -25.0]}  # inboard iliac crest
+    - {link: pelvis, point_mm: [85.0, 130.0, -25.0]}   # outboard iliac crest
+  pretensioner_duration_ms: 30.0  # published: 0-30 ms after trigger (thesis)
+  pretensioner_curve_ms: [0.0, 3.0, 8.0, 30.0]        # chosen shape: fires, peaks, decays
+  pretensioner_curve_force: [0.0, 1.0, 1.0, 0.0]
+  pretensioner_max_stroke_mm: 120.0
+  limiter_curve_mm: [0.0, 10.0, 150.0]                # published shape: rises quickly, then holds
+  limiter_curve_force: [0.0, 1.0, 1.0]
+  locked_spool_stiffness_kn_per_m: 400.0  # used when the limiter is switched off (rigid lock)
+
+occupant:
+  # 50th-percentile male (THUMS AM50 ~175 cm, 77 kg); segment data de Leva 1996 (male).
+  body_mass_kg: 77.0
+  stature_mm: 1750.0
+  torso_angle_deg: 25.0          # published: EU seat rule torso angle
+  # de Leva 1996 segment lengths of the 1741 mm reference male (mm), scaled to stature.
+  lengths_mm: {lower_trunk: 145.7, middle_trunk: 215.5, upper_trunk: 242.1, head: 242.9,
+               upper_arm: 281.7, forearm: 268.9, hand: 86.2, thigh: 422.2, shank: 434.0,
+               foot: 258.1}
+  reference_stature_mm: 1741.0
+  mass_percent: {head: 6.94, upper_trunk: 15.96, middle_trunk: 16.33, lower_trunk: 11.17,
+                 upper_arm: 2.71, forearm: 1.62, hand: 0.61, thigh: 14.16, shank: 4.33,
+                 foot: 1.37}
+  neck_mass_fraction_of_head: 0.19   # chosen: de Leva's head (vertex-C7) includes the neck
+  neck_length_mm: 100.0
+  # Radii of gyration (% of length; sagittal-x / transverse-y / longitudinal-z), de Leva 1996.
+  gyration_percent: {head: [30.3, 31.5, 26.1], upper_arm: [28.5, 26.9, 15.8],
+                     forearm: [27.6, 26.5, 12.1], thigh: [32.9, 32.9, 14.9],
+                     shank: [25.1, 24.6, 10.2], foot: [25.7, 24.5, 12.4]}
+  # Trunk sub-segments: inertia from the contact ellipsoids (de Leva gives the whole trunk only).
+  ellipsoid_semi_axes_mm:        # chosen: x depth, y width, z along the torso line
+    pelvis: [115.0, 170.0, 105.0]
+    abdomen: [100.0, 150.0, 115.0]
+    thorax: [110.0, 165.0, 135.0]
+  pelvis_centre_mm: [-20.0, 0.0, 5.0]
+  hip_half_width_mm: 85.0
+  shoulder_half_width_mm: 180.0
+  shoulder_below_c7_mm: 45.0
+  thigh_angle_deg: 12.0          # chosen: thigh rise in the seated posture
+  shank_angle_deg: 50.0          # forward lean of the shank from vertical (heel on the floor)
+  head_radius_mm: 95.0
+  neck_radius_mm: 50.0
+  thigh_radius_mm: 68.0
+  shank_radius_mm: 48.0
+  upper_arm_radius_mm: 45.0
+  forearm_radius_mm: 38.0
+  foot_box_mm: [240.0, 90.0, 70.0]
+  hand_grip_clock_deg: 60.0      # hands at 10 and 2 o'clock on the rim
+  # Passive joint stiffness (N m/rad per axis x/y/z in the parent frame), damping (N m s/rad),
+  # soft range (rad, symmetric) beyond which the stiffness rises by limit_stiffness_factor.
+  # Chosen: passive values of the order of published cadaver/volunteer data, no muscle tone.
+  limit_stiffness_factor: 20.0
+  joints:
+    lumbar: {stiffness: [150.0, 150.0, 80.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.3]}
+    thoracic: {stiffness: [200.0, 200.0, 100.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.3]}
+    lower_neck: {stiffness: [30.0, 30.0, 15.0], damping: [1.0, 1.0, 0.5], range: [0.5, 0.6, 0.6]}
+    upper_neck: {stiffness: [20.0, 20.0, 10.0], damping: [0.8, 0.8, 0.4], range: [0.4, 0.5, 0.6]}
+    shoulder: {stiffness: [10.0, 10.0, 10.0], damping: [0.5, 0.5, 0.5], range: [1.2, 1.5, 1.0]}
+    elbow: {stiffness: [5.0], damping: [0.3], range: [1.2]}
+    hip: {stiffness: [30.0, 30.0, 20.0], damping: [2.0, 2.0, 1.0], range: [0.5, 0.8, 0.5]}
+    knee: {stiffness: [10.0], damping: [1.0], range: [0.8]}
+    ankle: {stiffness: [20.0], damping: [0.5], range: [0.4]}
+  self_contact_friction: 1.0     # occupant side of contacts; Bullet multiplies the two frictions
+

@@ -1,0 +1,194 @@
+"""Physical behaviour of the pybullet buck (issue 3): trends and bands, not snapshots."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from stochbuck.buck import load_buck_config, run_batch, run_sample
+from stochbuck.parameters import nominal_sample
+from stochbuck.pulse import load_pulse_basis
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_buck_config(REPO / "config" / "buck.yaml")
+
+
+@pytest.fixture(scope="module")
+def basis(cfg):
+    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
+
+
+@pytest.fixture(scope="module")
+def short_cfg(cfg):
+    """Same model, runs cut at 60 ms (enough for batch and failure checks)."""
+    out = copy.deepcopy(cfg)
+    out["solver"]["min_end_time_s"] = 0.06
+    out["solver"]["max_end_time_s"] = 0.06
+    return out
+
+
+def case(catalogue, **overrides):
+    """Nominal sample at the given overrides; frontal, no yaw unless asked for."""
+    base = {"delta_v_kmh": 56.0, "pdof_deg": 0.0, "yaw_scale": 0.0}
+    base.update({k: v for k, v in overrides.items() if k in catalogue})
+    sample = nominal_sample(catalogue, base)
+    sample.update({k: v for k, v in overrides.items() if k not in catalogue})
+    return sample
+
+
+@pytest.fixture(scope="module")
+def frontal56(catalogue, cfg, basis):
+    return run_sample(case(catalogue), cfg, basis)
+
+
+def test_no_pulse_occupant_stays_seated(catalogue, short_cfg, basis):
+    result = run_sample(case(catalogue), short_cfg, basis, with_pulse=False)
+    assert result.status == "ok"
+    for key in ("head_m", "thorax_m", "pelvis_m"):
+        drift = np.abs(result.histories[key] - result.histories[key][0]).max()
+        assert drift < 0.005, f"{key} drifted {drift * 1e3:.1f} mm without a pulse"
+    assert result.histories["shoulder_belt_n"].max() < 50.0
+
+
+def test_frontal_56_nominal_restraints(frontal56, catalogue):
+    peaks, hist = frontal56.peaks, frontal56.histories
+    assert peaks["status"] == "ok"
+    limiter_n = nominal_sample(catalogue)["belt_limiter_kn"] * 1e3
+    # retractor force plateaus at the limiter force for a sustained period
+    at_limit = np.abs(hist["retractor_n"] - limiter_n) < 0.05 * limiter_n
+    assert at_limit.sum() >= 20, "retractor force never held the limiter force for 20 ms"
+    assert peaks["retractor_force_kn"] * 1e3 < 1.05 * limiter_n
+    assert hist["payout_m"].max() > 0.03  # the limiter actually spooled out webbing
+    # upper shoulder belt = retractor force raised by D-ring friction only
+    assert 1.0 * limiter_n < peaks["shoulder_belt_force_kn"] * 1e3 < 1.5 * limiter_n
+    assert peaks["pelvis_excursion_mm"] < 200.0
+    assert 300.0 < peaks["head_excursion_mm"] < 550.0
+    assert np.isfinite(peaks["airbag_contact_ms"])
+    assert peaks["airbag_force_kn"] > 1.0
+    assert not peaks["side_structure_contact"]
+
+
+def test_higher_limiter_gives_less_excursion(frontal56, catalogue, cfg, basis):
+    stiff = run_sample(case(catalogue, belt_limiter_kn=6.5), cfg, basis).peaks
+    assert stiff["head_excursion_mm"] < frontal56.peaks["head_excursion_mm"] - 20.0
+    assert stiff["retractor_force_kn"] > frontal56.peaks["retractor_force_kn"] + 1.0
+
+
+def test_later_trigger_gives_later_airbag_contact(frontal56, catalogue, cfg, basis):
+    late = run_sample(case(catalogue, airbag_trigger_ms=45.0), cfg, basis).peaks
+    assert late["airbag_contact_ms"] > frontal56.peaks["airbag_contact_ms"] + 5.0
+
+
+def test_plain_belt_switches(frontal56, catalogue, cfg, basis):
+    plain = case(catalogue, airbag_enabled=False, limiter_enabled=False, pretensioner_enabled=False)
+    peaks = run_sample(plain, cfg, basis).peaks
+    assert np.isnan(peaks["airbag_contact_ms"])
+    # without a limiter the belt force is no longer capped
+    assert peaks["retractor_force_kn"] > 1.3 * frontal56.peaks["retractor_force_kn"]
+
+
+@pytest.fixture(scope="module")
+def oblique45(catalogue, cfg, basis):
+    return run_sample(case(catalogue, delta_v_kmh=65.0, pdof_deg=-45.0), cfg, basis)
+
+
+def test_near_side_oblique_reaches_door(oblique45, frontal56):
+    peaks = oblique45.peaks
+    assert peaks["status"] == "ok"
+    assert peaks["thorax_lateral_excursion_mm"] > frontal56.peaks["thorax_lateral_excursion_mm"]
+    assert peaks["side_structure_contact"]
+    assert peaks["side_structure_force_kn"] > 0.5
+
+
+def test_door_further_away_delays_contact(oblique45, catalogue, cfg, basis):
+    far = run_sample(
+        case(catalogue, delta_v_kmh=65.0, pdof_deg=-45.0, side_structure_distance_mm=20.0),
+        cfg,
+        basis,
+    ).peaks
+    near = run_sample(
+        case(catalogue, delta_v_kmh=65.0, pdof_deg=-45.0, side_structure_distance_mm=-60.0),
+        cfg,
+        basis,
+    ).peaks
+    assert near["side_structure_contact"]
+    if far["side_structure_contact"]:
+        assert far["side_structure_contact_ms"] > near["side_structure_contact_ms"]
+
+
+def test_yaw_turns_interior_with_outboard_motion(catalogue, cfg, basis):
+    """Nose-left yaw (near side) follows the occupant: less outboard motion in the buck."""
+    common = {"delta_v_kmh": 56.0, "pdof_deg": -15.0}
+    yawed = run_sample(case(catalogue, yaw_scale=-0.0068, **common), cfg, basis)
+    no_yaw = run_sample(case(catalogue, yaw_scale=0.0, **common), cfg, basis)
+    assert yawed.histories["yaw_rad"].max() > np.radians(3.0)
+    assert (
+        yawed.peaks["thorax_lateral_excursion_mm"]
+        < no_yaw.peaks["thorax_lateral_excursion_mm"] - 5.0
+    )
+
+
+def test_batch_determinism_and_failure_kept(catalogue, short_cfg, basis):
+    rows = [case(catalogue, delta_v_kmh=20.0 + 5.0 * i, pdof_deg=-4.0 * i) for i in range(10)]
+    rows[7]["delta_v_kmh"] = 3000.0  # absurd: the occupant is flung through the interior
+    table = pd.DataFrame(rows)
+    table.insert(0, "sample", np.arange(10))
+    batch = run_batch(table, short_cfg, basis)
+    assert list(batch["sample"]) == list(range(10))
+    single = run_batch(table.iloc[[3]], short_cfg, basis)
+    cols = [
+        "head_excursion_mm",
+        "shoulder_belt_force_kn",
+        "lap_belt_force_kn",
+        "pelvis_excursion_mm",
+    ]
+    assert single[cols].to_numpy().tolist() == batch.iloc[[3]][cols].to_numpy().tolist()
+    assert batch.loc[7, "status"] != "ok"
+    assert (batch.drop(index=7)["status"] == "ok").all()
+    assert batch["side_structure_contact"].dtype == bool
+
+
+def test_cli_json_and_unknown_key(capsys):
+    from stochbuck import cli_run_case
+
+    argv = [
+        "--delta-v-kmh",
+        "56",
+        "--pdof-deg",
+        "0",
+        "--set",
+        "airbag_enabled=false",
+        "--json",
+        "--parameters",
+        str(REPO / "config" / "parameters.yaml"),
+        "--buck-config",
+        str(REPO / "config" / "buck.yaml"),
+        "--pulse-basis",
+        str(REPO / "resources" / "pulse_basis_lumped_mass.csv"),
+    ]
+    assert cli_run_case.main(argv) == 0
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    for key in (
+        "shoulder_belt_force_kn",
+        "side_structure_contact",
+        "head_excursion_mm",
+        "pelvis_excursion_mm",
+        "rib_strain_in_1",
+        "status",
+    ):
+        assert key in out
+    assert out["status"] == "ok" and out["rib_strain_in_1"] is None
+
+    assert (
+        cli_run_case.main(["--delta-v-kmh", "56", "--pdof-deg", "0", "--set", "no_such_key=1"]) == 2
+    )
+    assert "no_such_key" in capsys.readouterr().err

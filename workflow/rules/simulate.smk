@@ -1,0 +1,40 @@
+# Phase 1+2: every sample of the design through the pybullet buck, in batches.
+
+N_BATCHES = -(-config["n_samples"] // config["batch_size"])
+BATCHES = [f"{b:04d}" for b in range(N_BATCHES)]
+
+
+rule simulate_batch:
+    input:
+        samples="results/design/samples.parquet",
+        buck=config["buck_file"],
+        basis=config["pulse"]["basis_file"],
+    output:
+        peaks="results/simulation/batch_{batch}.parquet",
+    log:
+        "logs/simulation/batch_{batch}.log",
+    wildcard_constraints:
+        batch=r"\d{4}",
+    group:
+        "simulation"
+    params:
+        batch_size=config["batch_size"],
+    script:
+        "../scripts/simulate_batch.py"
+
+
+rule gather_peaks:
+    input:
+        expand("results/simulation/batch_{batch}.parquet", batch=BATCHES),
+    output:
+        peaks="results/simulation/peaks.parquet",
+        status="results/simulation/status_counts.csv",
+    log:
+        "logs/simulation/gather_peaks.log",
+    script:
+        "../scripts/gather_peaks.py"
+
+
+rule simulate:
+    input:
+        rules.gather_peaks.output,

@@ -1,0 +1,188 @@
+"""Driver airbag: lumped gas bag with vents, contact force = gauge pressure x contact area.
+
+Shape: a pillow of radius R (airbag_radius_mm) whose occupant-facing face lies at depth D along
+the column axis from the hub; D = depth_factor * V / (pi R^2). Volume V = 57 l x (R/350 mm)^3
+(thesis nominal bag). The bag unfolds over inflation_time_ms after airbag_trigger_ms.
+
+Gas: isothermal ideal gas, p V_free = m RT with V_free = V(t) - volume displaced by the
+occupant; inflator mass flow a half-sine over the inflation time; vent flow
+Cd A sqrt(2 rho dp). The inflator mass is calibrated so that the nominal bag deploying freely
+peaks at peak_pressure_bar (absolute); airbag_pressure_scale multiplies the inflator mass.
+
+Contact: occupant spheres (head, chest) against the face plane; penetration d gives the contact
+disc area pi (2 r d - d^2) and the displaced cap volume; the disc area fades out at the bag
+edge. Normal force along the column axis, Coulomb friction (airbag_friction) on the face, equal
+and opposite reaction on the steering wheel.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from .world import MM
+
+BAR = 1.0e5
+
+
+def _cap_volume(r: float, d: float) -> float:
+    """Volume of a sphere of radius r below a plane at depth d (capped at the hemisphere)."""
+    d_c = min(d, r)
+    vol = np.pi * d_c * d_c * (3.0 * r - d_c) / 3.0
+    if d > r:
+        vol += np.pi * r * r * (d - r)
+    return vol
+
+
+def _gas_step(m, v_free, p_atm, rt, vent_cda, mdot_in, dt):
+    p_abs = max(m * rt / max(v_free, 1e-6), p_atm)
+    dp = p_abs - p_atm
+    rho = p_abs / rt
+    mdot_out = vent_cda * np.sqrt(2.0 * rho * dp) if dp > 0.0 else 0.0
+    return max(m + (mdot_in - mdot_out) * dt, 0.0), p_abs
+
+
+@lru_cache(maxsize=8)
+def calibrated_inflator_mass_kg(
+    volume_m3: float,
+    p_peak_abs: float,
+    p_atm: float,
+    rt: float,
+    vent_cda: float,
+    t_inf: float,
+    dt: float = 1.0e-4,
+) -> float:
+    """Inflator mass giving a free-deployment peak of p_peak_abs (bisection, deterministic)."""
+
+    def peak(mass_total: float) -> float:
+        m, p_max = p_atm * 1e-6 / rt, p_atm
+        for k in range(int(3.0 * t_inf / dt)):
+            t = k * dt
+            s = _unfold(t, t_inf)
+            mdot = (
+                mass_total * np.pi / (2.0 * t_inf) * np.sin(np.pi * t / t_inf) if t < t_inf else 0.0
+            )
+            m, p_abs = _gas_step(m, volume_m3 * max(s, 1e-3), p_atm, rt, vent_cda, mdot, dt)
+            p_max = max(p_max, p_abs)
+        return p_max
+
+    lo, hi = 1e-4, 1.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if peak(mid) < p_peak_abs:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _unfold(t: float, t_inf: float) -> float:
+    """Unfolded fraction of the bag, smooth 0 -> 1 over the inflation time."""
+    if t <= 0.0:
+        return 0.0
+    if t >= t_inf:
+        return 1.0
+    return 0.5 * (1.0 - np.cos(np.pi * t / t_inf))
+
+
+class Airbag:
+    def __init__(self, cfg: dict, sample: dict, enabled: bool, dt: float):
+        ab = cfg["airbag"]
+        self.enabled = enabled
+        self.radius = float(sample["airbag_radius_mm"]) * MM
+        if self.radius <= 0.0:
+            raise ValueError(f"airbag_radius_mm must be positive, got {sample['airbag_radius_mm']}")
+        r_nom = ab["nominal_radius_mm"] * MM
+        self.volume = ab["nominal_volume_l"] * 1e-3 * (self.radius / r_nom) ** 3
+        self.depth = ab["depth_factor"] * self.volume / (np.pi * self.radius**2)
+        self.t_trigger = float(sample["airbag_trigger_ms"]) * MM
+        self.t_inf = ab["inflation_time_ms"] * MM
+        self.p_atm = ab["atmospheric_pressure_bar"] * BAR
+        self.rt = float(ab["gas_rt_j_per_kg"])
+        self.vent_cda = ab["vent_discharge_coefficient"] * ab["vent_area_mm2"] * MM * MM
+        nominal_volume = ab["nominal_volume_l"] * 1e-3
+        m_nom = calibrated_inflator_mass_kg(
+            nominal_volume,
+            ab["peak_pressure_bar"] * BAR,
+            self.p_atm,
+            self.rt,
+            self.vent_cda,
+            self.t_inf,
+        )
+        # inflator mass scales with bag volume (same fill pressure) and the pressure scale
+        self.m_inflator = (
+            m_nom * self.volume / nominal_volume * float(sample["airbag_pressure_scale"])
+        )
+        self.friction = float(sample["airbag_friction"])
+        self.edge = ab["edge_softening_mm"] * MM
+        self.v_slip = float(ab["friction_slip_speed_mps"])
+        self.dt = dt
+        self.m_gas = self.p_atm * 1e-6 / self.rt
+        self.p_abs = self.p_atm
+        self.first_contact_s = np.nan
+
+    def unfolded(self, t: float) -> float:
+        return _unfold(t - self.t_trigger, self.t_inf) if self.enabled else 0.0
+
+    def face_depth(self, t: float) -> float:
+        return self.depth * self.unfolded(t)
+
+    def contact(self, t, hub, axis, hub_vel, spheres):
+        """Forces on the occupant spheres and the gas update for one step.
+
+        spheres: list of (centre, velocity, radius) in the simulation frame; axis: unit column
+        axis towards the driver. Returns (list of force vectors, total normal force N).
+        """
+        n = len(spheres)
+        zero = [np.zeros(3)] * n
+        s = self.unfolded(t)
+        if s <= 0.0:
+            return zero, 0.0
+        depth = self.depth * s
+        areas, caps, pens = np.zeros(n), 0.0, np.zeros(n)
+        lat_dirs = []
+        for i, (c, _, r) in enumerate(spheres):
+            rel = c - hub
+            along = rel @ axis
+            lateral = rel - along * axis
+            rho = np.linalg.norm(lateral)
+            d = depth + r - along
+            lat_dirs.append(lateral)
+            if d <= 0.0 or along < 0.0:
+                continue
+            fade = np.clip((self.radius - rho) / self.edge + 0.5, 0.0, 1.0)
+            if fade <= 0.0:
+                continue
+            d_eff = min(d, r)
+            areas[i] = fade * np.pi * (2.0 * r * d_eff - d_eff * d_eff)
+            caps += fade * _cap_volume(r, d)
+            pens[i] = d
+        t_rel = t - self.t_trigger
+        mdot = 0.0
+        if 0.0 <= t_rel < self.t_inf:
+            mdot = self.m_inflator * np.pi / (2.0 * self.t_inf) * np.sin(np.pi * t_rel / self.t_inf)
+        v_free = max(self.volume * max(s, 1e-3) - caps, 0.2 * self.volume * max(s, 1e-3))
+        self.m_gas, self.p_abs = _gas_step(
+            self.m_gas, v_free, self.p_atm, self.rt, self.vent_cda, mdot, self.dt
+        )
+        p_gauge = self.p_abs - self.p_atm
+        forces, total = [], 0.0
+        for i, (c, vel, r) in enumerate(spheres):
+            fn = p_gauge * areas[i]
+            if fn <= 0.0:
+                forces.append(np.zeros(3))
+                continue
+            v_rel = vel - hub_vel
+            v_t = v_rel - (v_rel @ axis) * axis
+            speed = np.linalg.norm(v_t)
+            friction = -self.friction * fn * v_t / max(speed, self.v_slip)
+            forces.append(fn * axis + friction)
+            total += fn
+        if total > 0.0 and not np.isfinite(self.first_contact_s):
+            self.first_contact_s = t
+        return forces, total
+
+    @property
+    def gauge_pressure_pa(self) -> float:
+        return self.p_abs - self.p_atm

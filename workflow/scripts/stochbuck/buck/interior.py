@@ -1,0 +1,268 @@
+"""Kinematic (mass-0) interior parts from the averaged geometry, moved with the buck.
+
+Each part is a box whose pose is stored in buck coordinates. Every few steps its simulation-frame
+pose is R_z(yaw) (pose + intrusion) and its velocity the matching rigid rotation, set with
+resetBasePositionAndOrientation + resetBaseVelocity, so contacts feel the interior's motion.
+Compliant parts use pybullet's contact stiffness/damping (force ~ k x penetration).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .world import KN, MM, cross, quat_from_matrix, rot_y, rot_z
+
+
+@dataclass
+class Part:
+    name: str
+    centre: np.ndarray  # buck coordinates at zero intrusion
+    rot: np.ndarray  # 3x3 orientation in buck coordinates
+    half: np.ndarray
+    friction: float
+    stiffness_n_per_m: float | None = None
+    damping_ns_per_m: float | None = None
+    intrusion: str | None = None  # None, "ip" or "floor"
+    body: int = -1
+
+
+def _mm_range(values, where):
+    lo, hi = (float(v) * MM for v in values)
+    if hi <= lo:
+        raise ValueError(f"buck config: {where} must be increasing, got {values!r}")
+    return lo, hi
+
+
+def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.ndarray) -> list:
+    """All interior parts for one sample (Phase 1 offsets and frictions applied)."""
+    interior = cfg["interior"]
+    default_mu = float(interior["default_friction"])
+    parts: list[Part] = []
+
+    sc = interior["seat_cushion"]
+    ang = np.radians(sc["angle_deg"])
+    rot = rot_y(-ang)  # front edge up
+    top = np.asarray(sc["top_point_mm"]) * MM
+    length, thick = sc["length_mm"] * MM, sc["thickness_mm"] * MM
+    local = np.array([sc["rear_x_mm"] * MM + 0.5 * length, 0.0, -0.5 * thick])
+    parts.append(
+        Part(
+            "seat_cushion",
+            top + rot @ local,
+            rot,
+            np.array([0.5 * length, 0.5 * sc["width_mm"] * MM, 0.5 * thick]),
+            float(sample["seat_friction"]),
+            sc["stiffness_kn_per_m"] * KN,
+            sc["damping_kns_per_m"] * KN,
+        )
+    )
+
+    sb = interior["seat_back"]
+    back_ang = np.radians(sb["angle_deg"])
+    a_hat = np.array([np.cos(back_ang), 0.0, np.sin(back_ang)])
+    u_hat = np.array([-np.sin(back_ang), 0.0, np.cos(back_ang)])
+    rot_b = np.column_stack([a_hat, [0.0, 1.0, 0.0], u_hat])
+    t_b = sb["thickness_mm"] * MM
+    bottom, top_b = _mm_range([sb["bottom_mm"], sb["top_mm"]], "interior.seat_back.bottom/top")
+    centre = (-(sb["offset_behind_torso_line_mm"] * MM) - 0.5 * t_b) * a_hat
+    centre = centre + 0.5 * (bottom + top_b) * u_hat
+    parts.append(
+        Part(
+            "seat_back",
+            centre,
+            rot_b,
+            np.array([0.5 * t_b, 0.5 * sb["width_mm"] * MM, 0.5 * (top_b - bottom)]),
+            float(sample["seat_friction"]),
+            sb["stiffness_kn_per_m"] * KN,
+            sb["damping_kns_per_m"] * KN,
+        )
+    )
+
+    hr = interior["head_rest"]
+    face_x = head_back[0] - hr["gap_mm"] * MM
+    parts.append(
+        Part(
+            "head_rest",
+            np.array([face_x - 0.05, 0.0, head_back[2]]),
+            np.eye(3),
+            np.array([0.05, 0.13, 0.1]),
+            default_mu,
+            hr["stiffness_kn_per_m"] * KN,
+            hr["damping_kns_per_m"] * KN,
+        )
+    )
+
+    fl = interior["floor"]
+    x0, x1 = _mm_range(fl["x_range_mm"], "interior.floor.x_range_mm")
+    z_top = fl["top_z_mm"] * MM
+    parts.append(
+        Part(
+            "floor",
+            np.array([0.5 * (x0 + x1), 0.0, z_top - 0.05]),
+            np.eye(3),
+            np.array([0.5 * (x1 - x0), 0.45, 0.05]),
+            default_mu,
+        )
+    )
+    tp = interior["toe_pan"]
+    tp_ang = np.radians(tp["angle_deg"])
+    rot_t = rot_y(tp_ang)  # local -x face looks rearward and up
+    n_face = rot_t @ np.array([-1.0, 0.0, 0.0])
+    along = rot_t @ np.array([0.0, 0.0, 1.0])
+    p_face = np.array([tp["x_at_floor_mm"] * MM, 0.0, z_top])
+    parts.append(
+        Part(
+            "toe_pan",
+            p_face + 0.15 * along - 0.1 * n_face,
+            rot_t,
+            np.array([0.1, 0.45, 0.25]),
+            default_mu,
+            intrusion="floor",
+        )
+    )
+
+    kb = interior["knee_bolster"]
+    tilt = np.radians(kb["face_tilt_deg"])
+    rot_k = rot_y(-tilt)  # local -x face looks rearward and down
+    n_k = rot_k @ np.array([-1.0, 0.0, 0.0])
+    z0, z1 = _mm_range(kb["z_range_mm"], "interior.knee_bolster.z_range_mm")
+    face_point = np.array(
+        [
+            knee_front[0] + kb["knee_gap_mm"] * MM + float(sample["ip_distance_mm"]) * MM,
+            0.0,
+            knee_front[2],
+        ]
+    )
+    half_k = np.array([0.3, 0.5 * kb["width_mm"] * MM, 0.5 * (z1 - z0) / np.cos(tilt)])
+    k_knee = float(sample["knee_stiffness_kn_per_100mm"]) * KN / 0.1
+    parts.append(
+        Part(
+            "knee_bolster",
+            face_point - half_k[0] * n_k,
+            rot_k,
+            half_k,
+            float(sample["ip_friction"]),
+            k_knee,
+            kb["damping_kns_per_m"] * KN,
+            intrusion="ip",
+        )
+    )
+    ui = interior["upper_ip"]
+    z0, z1 = _mm_range(ui["z_range_mm"], "interior.upper_ip.z_range_mm")
+    x_face = (ui["x_front_face_mm"] + float(sample["ip_distance_mm"])) * MM
+    parts.append(
+        Part(
+            "upper_ip",
+            np.array([x_face + 0.15, 0.0, 0.5 * (z0 + z1)]),
+            np.eye(3),
+            np.array([0.15, 0.45, 0.5 * (z1 - z0)]),
+            float(sample["ip_friction"]),
+            ui["stiffness_kn_per_m"] * KN,
+            5.0 * KN,
+            intrusion="ip",
+        )
+    )
+
+    dr = interior["door"]
+    y_trim = (dr["y_trim_mm"] + float(sample["side_structure_distance_mm"])) * MM
+    x0, x1 = _mm_range(dr["x_range_mm"], "interior.door.x_range_mm")
+    z0, z1 = _mm_range(dr["z_range_mm"], "interior.door.z_range_mm")
+    door_mu = float(sample["door_friction"])
+    parts.append(
+        Part(
+            "door",
+            np.array([0.5 * (x0 + x1), y_trim + 0.05, 0.5 * (z0 + z1)]),
+            np.eye(3),
+            np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)]),
+            door_mu,
+            dr["stiffness_kn_per_m"] * KN,
+            dr["damping_kns_per_m"] * KN,
+        )
+    )
+    ar = interior["arm_rest"]
+    x0, x1 = _mm_range(ar["x_range_mm"], "interior.arm_rest.x_range_mm")
+    z0, z1 = _mm_range(ar["z_range_mm"], "interior.arm_rest.z_range_mm")
+    width = ar["protrusion_mm"] * MM + 0.02
+    parts.append(
+        Part(
+            "arm_rest",
+            np.array(
+                [0.5 * (x0 + x1), y_trim - ar["protrusion_mm"] * MM + 0.5 * width, 0.5 * (z0 + z1)]
+            ),
+            np.eye(3),
+            np.array([0.5 * (x1 - x0), 0.5 * width, 0.5 * (z1 - z0)]),
+            door_mu,
+            ar["stiffness_kn_per_m"] * KN,
+            ar["damping_kns_per_m"] * KN,
+        )
+    )
+    bp = interior["b_pillar"]
+    x0, x1 = _mm_range(bp["x_range_mm"], "interior.b_pillar.x_range_mm")
+    z0, z1 = _mm_range(bp["z_range_mm"], "interior.b_pillar.z_range_mm")
+    y_in = bp["y_inner_mm"] * MM
+    parts.append(
+        Part(
+            "b_pillar",
+            np.array([0.5 * (x0 + x1), y_in + 0.05, 0.5 * (z0 + z1)]),
+            np.eye(3),
+            np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)]),
+            default_mu,
+            300.0 * KN,
+            3.0 * KN,
+        )
+    )
+    return parts
+
+
+class Interior:
+    """Creates the parts and moves them with yaw and intrusion."""
+
+    SIDE_STRUCTURE = ("door", "arm_rest")
+
+    def __init__(self, client, parts: list[Part], ip_beam, floor_intrusion_m: float):
+        self.client = client
+        self.parts = parts
+        self.ip_u, self.ip_slope = ip_beam
+        self.floor_intrusion_m = floor_intrusion_m
+        for part in parts:
+            shape = client.createCollisionShape(client.GEOM_BOX, halfExtents=part.half.tolist())
+            part.body = client.createMultiBody(
+                baseMass=0.0,
+                baseCollisionShapeIndex=shape,
+                basePosition=part.centre.tolist(),
+                baseOrientation=quat_from_matrix(part.rot),
+            )
+            kw = {"lateralFriction": part.friction, "restitution": 0.0}
+            if part.stiffness_n_per_m is not None:
+                kw["contactStiffness"] = part.stiffness_n_per_m
+                kw["contactDamping"] = part.damping_ns_per_m
+            client.changeDynamics(part.body, -1, **kw)
+        self.by_name = {p.name: p for p in parts}
+        self.has_intrusion = self.ip_u(0.0) != 0.0 or floor_intrusion_m != 0.0
+
+    def body(self, name: str) -> int:
+        return self.by_name[name].body
+
+    def part_pose(self, part: Part, frac: float):
+        """Buck-frame pose of a part at crush fraction frac."""
+        if part.intrusion == "ip":
+            y_c = part.centre[1]
+            rot = rot_z(frac * self.ip_slope(y_c)) @ part.rot
+            centre = part.centre - np.array([frac * self.ip_u(y_c), 0.0, 0.0])
+            return centre, rot
+        if part.intrusion == "floor":
+            return part.centre - np.array([frac * self.floor_intrusion_m, 0.0, 0.0]), part.rot
+        return part.centre, part.rot
+
+    def update(self, frame, yaw_rate: float, frac: float) -> None:
+        c = self.client
+        omega = np.array([0.0, 0.0, yaw_rate])
+        for part in self.parts:
+            centre, rot = self.part_pose(part, frac)
+            pos = frame.to_sim(centre)
+            c.resetBasePositionAndOrientation(
+                part.body, pos.tolist(), quat_from_matrix(frame.rz @ rot)
+            )
+            c.resetBaseVelocity(part.body, cross(omega, pos - frame.axis).tolist(), omega.tolist())

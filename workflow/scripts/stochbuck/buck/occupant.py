@@ -1,0 +1,485 @@
+"""Seated 50th-percentile male as one pybullet multibody of rigid segments.
+
+Segments: pelvis (base), abdomen, thorax, neck, head, upper arms, forearms (+hands), thighs,
+shanks, feet. Masses and limb inertias from de Leva 1996 (config/buck.yaml); trunk sub-segment
+inertias from their contact ellipsoids. Link frames sit at the joints; each link's inertial
+(centre-of-mass) frame has the segment axes (trunk: x forward normal to the torso line, z along
+it; limbs: z along the segment, y the flexion axis). Joints carry passive stiffness, damping and
+a stiffening soft range, applied as batched joint torques every step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .world import MM, quat_from_matrix
+
+SPHERICAL, REVOLUTE = "spherical", "revolute"
+
+
+@dataclass
+class Segment:
+    name: str
+    parent: str | None
+    joint: str | None  # joint-type name (SPHERICAL / REVOLUTE) or None for the base
+    joint_class: str | None  # key in config occupant.joints
+    joint_world: np.ndarray  # joint (link-frame origin) in buck coordinates at rest
+    axes: np.ndarray  # 3x3, columns = segment axes in buck coordinates
+    com_world: np.ndarray
+    mass_kg: float
+    inertia_diag: np.ndarray  # about the CoM, in segment axes
+    shape: dict = field(default_factory=dict)  # collision shape, placed relative to the CoM
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v)
+
+
+def _segment_axes(z_dir, y_hint=(0.0, 1.0, 0.0)) -> np.ndarray:
+    z = _unit(z_dir)
+    y = np.asarray(y_hint, dtype=float)
+    y = _unit(y - (y @ z) * z)
+    return np.column_stack([np.cross(y, z), y, z])
+
+
+def _ellipsoid_inertia(m, semi) -> np.ndarray:
+    a, b, c = semi
+    return m / 5.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
+
+
+def _gyration_inertia(m, length, percents) -> np.ndarray:
+    return m * (np.asarray(percents) * 0.01 * length) ** 2
+
+
+def _cylinder_inertia(m, r, h) -> np.ndarray:
+    side = m * (3 * r * r + h * h) / 12.0
+    return np.array([side, side, 0.5 * m * r * r])
+
+
+def build_segments(occ: dict, steering_grips: tuple[np.ndarray, np.ndarray]) -> list[Segment]:
+    """Seated posture in buck coordinates; steering_grips = (left, right) hand points on the rim."""
+    scale = occ["stature_mm"] / occ["reference_stature_mm"]
+    length = {k: v * MM * scale for k, v in occ["lengths_mm"].items()}
+    body = occ["body_mass_kg"]
+    mass = {k: v * 0.01 * body for k, v in occ["mass_percent"].items()}
+    gyr = occ["gyration_percent"]
+    semi = {k: np.asarray(v) * MM for k, v in occ["ellipsoid_semi_axes_mm"].items()}
+    angle = np.radians(occ["torso_angle_deg"])
+    up = np.array([-np.sin(angle), 0.0, np.cos(angle)])  # torso line
+    trunk_axes = _segment_axes(up)
+    head_mass = mass["head"] * (1.0 - occ["neck_mass_fraction_of_head"])
+    neck_mass = mass["head"] * occ["neck_mass_fraction_of_head"]
+    neck_len = occ["neck_length_mm"] * MM
+    segs: list[Segment] = []
+
+    s1 = length["lower_trunk"]
+    s2 = s1 + length["middle_trunk"]
+    s3 = s2 + length["upper_trunk"]
+    pelvis_c = np.asarray(occ["pelvis_centre_mm"]) * MM
+    segs.append(
+        Segment(
+            "pelvis",
+            None,
+            None,
+            None,
+            np.zeros(3),
+            np.eye(3),
+            pelvis_c,
+            mass["lower_trunk"],
+            _ellipsoid_inertia(mass["lower_trunk"], semi["pelvis"]),
+            {"type": "ellipsoid", "semi": semi["pelvis"]},
+        )
+    )
+    abd_c = (s1 + 0.5 * length["middle_trunk"]) * up
+    segs.append(
+        Segment(
+            "abdomen",
+            "pelvis",
+            SPHERICAL,
+            "lumbar",
+            s1 * up,
+            trunk_axes,
+            abd_c,
+            mass["middle_trunk"],
+            _ellipsoid_inertia(mass["middle_trunk"], semi["abdomen"]),
+            {"type": "ellipsoid", "semi": semi["abdomen"]},
+        )
+    )
+    tho_c = (s2 + 0.5 * length["upper_trunk"]) * up
+    segs.append(
+        Segment(
+            "thorax",
+            "abdomen",
+            SPHERICAL,
+            "thoracic",
+            s2 * up,
+            trunk_axes,
+            tho_c,
+            mass["upper_trunk"],
+            _ellipsoid_inertia(mass["upper_trunk"], semi["thorax"]),
+            {"type": "ellipsoid", "semi": semi["thorax"]},
+        )
+    )
+    r_neck = occ["neck_radius_mm"] * MM
+    segs.append(
+        Segment(
+            "neck",
+            "thorax",
+            SPHERICAL,
+            "lower_neck",
+            s3 * up,
+            trunk_axes,
+            (s3 + 0.5 * neck_len) * up,
+            neck_mass,
+            _cylinder_inertia(neck_mass, r_neck, neck_len),
+            {"type": "capsule", "radius": r_neck, "length": neck_len},
+        )
+    )
+    c1 = (s3 + neck_len) * up
+    # de Leva head CoM is 50 % of vertex-C7; measured from C1 that is the remainder above C1.
+    head_c = c1 + (0.5002 * length["head"] - neck_len) * np.array([0.0, 0.0, 1.0])
+    segs.append(
+        Segment(
+            "head",
+            "neck",
+            SPHERICAL,
+            "upper_neck",
+            c1,
+            np.eye(3),
+            head_c,
+            head_mass,
+            _gyration_inertia(head_mass, length["head"], gyr["head"]),
+            {"type": "sphere", "radius": occ["head_radius_mm"] * MM},
+        )
+    )
+
+    shoulder_s = s3 - occ["shoulder_below_c7_mm"] * MM
+    half_w = occ["shoulder_half_width_mm"] * MM
+    fa_mass = mass["forearm"] + mass["hand"]
+    for side, sign, grip in (("left", 1.0, steering_grips[0]), ("right", -1.0, steering_grips[1])):
+        shoulder = shoulder_s * up + sign * half_w * np.array([0.0, 1.0, 0.0])
+        a, b = length["upper_arm"], length["forearm"] + 0.5 * length["hand"]
+        d_vec = grip - shoulder
+        d = np.linalg.norm(d_vec)
+        if d >= a + b:
+            raise ValueError("occupant: steering grip out of reach; check steering.hub_mm")
+        e = d_vec / d
+        along = (d * d + a * a - b * b) / (2 * d)
+        h = np.sqrt(max(a * a - along * along, 0.0))
+        drop = np.array([0.0, 0.3 * sign, -1.0])
+        drop = _unit(drop - (drop @ e) * e)
+        elbow = shoulder + along * e + h * drop
+        d_ua, d_fa = _unit(elbow - shoulder), _unit(grip - elbow)
+        hinge = _unit(np.cross(d_fa, d_ua)) * sign
+        ua_axes = _segment_axes(d_ua, hinge)
+        fa_axes = _segment_axes(d_fa, hinge)
+        r_ua, r_fa = occ["upper_arm_radius_mm"] * MM, occ["forearm_radius_mm"] * MM
+        segs.append(
+            Segment(
+                f"upper_arm_{side}",
+                "thorax",
+                SPHERICAL,
+                "shoulder",
+                shoulder,
+                ua_axes,
+                shoulder + 0.5772 * a * d_ua,
+                mass["upper_arm"],
+                _gyration_inertia(mass["upper_arm"], a, gyr["upper_arm"]),
+                {
+                    "type": "capsule",
+                    "radius": r_ua,
+                    "length": max(a - 2 * r_ua, 0.01),
+                    "offset": (0.5 - 0.5772) * a,
+                },
+            )
+        )
+        fa_len = length["forearm"]
+        com_fa = 0.4574 * fa_len
+        com_hand = fa_len + 0.79 * length["hand"]
+        com = (mass["forearm"] * com_fa + mass["hand"] * com_hand) / fa_mass
+        inertia = _gyration_inertia(mass["forearm"], fa_len, gyr["forearm"])
+        inertia[:2] += mass["forearm"] * (com - com_fa) ** 2 + mass["hand"] * (com - com_hand) ** 2
+        segs.append(
+            Segment(
+                f"forearm_{side}",
+                f"upper_arm_{side}",
+                REVOLUTE,
+                "elbow",
+                elbow,
+                fa_axes,
+                elbow + com * d_fa,
+                fa_mass,
+                inertia,
+                {
+                    "type": "capsule",
+                    "radius": r_fa,
+                    "length": max(b - 2 * r_fa, 0.01),
+                    "offset": 0.5 * b - com,
+                    "grip": grip,
+                },
+            )
+        )
+
+    th_ang, sh_ang = np.radians(occ["thigh_angle_deg"]), np.radians(occ["shank_angle_deg"])
+    d_th = np.array([np.cos(th_ang), 0.0, np.sin(th_ang)])
+    d_sh = np.array([np.sin(sh_ang), 0.0, -np.cos(sh_ang)])
+    hip_w = occ["hip_half_width_mm"] * MM
+    foot = np.asarray(occ["foot_box_mm"]) * MM
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        hip = np.array([0.0, sign * hip_w, 0.0])
+        knee = hip + length["thigh"] * d_th
+        ankle = knee + length["shank"] * d_sh
+        r_th, r_sh = occ["thigh_radius_mm"] * MM, occ["shank_radius_mm"] * MM
+        segs.append(
+            Segment(
+                f"thigh_{side}",
+                "pelvis",
+                SPHERICAL,
+                "hip",
+                hip,
+                _segment_axes(d_th),
+                hip + 0.4095 * length["thigh"] * d_th,
+                mass["thigh"],
+                _gyration_inertia(mass["thigh"], length["thigh"], gyr["thigh"]),
+                {
+                    "type": "capsule",
+                    "radius": r_th,
+                    "length": length["thigh"] - r_th,
+                    "offset": (0.5 - 0.4095) * length["thigh"] + 0.5 * r_th,
+                },
+            )
+        )
+        segs.append(
+            Segment(
+                f"shank_{side}",
+                f"thigh_{side}",
+                REVOLUTE,
+                "knee",
+                knee,
+                _segment_axes(d_sh),
+                knee + 0.4395 * length["shank"] * d_sh,
+                mass["shank"],
+                _gyration_inertia(mass["shank"], length["shank"], gyr["shank"]),
+                {
+                    "type": "capsule",
+                    "radius": r_sh,
+                    "length": length["shank"] - 2 * r_sh,
+                    "offset": (0.5 - 0.4395) * length["shank"],
+                },
+            )
+        )
+        foot_c = ankle + np.array([0.06, 0.0, -(foot[2] * 0.5 + 0.013)])
+        segs.append(
+            Segment(
+                f"foot_{side}",
+                f"shank_{side}",
+                REVOLUTE,
+                "ankle",
+                ankle,
+                np.eye(3),
+                foot_c,
+                mass["foot"],
+                _gyration_inertia(mass["foot"], length["foot"], gyr["foot"]),
+                {"type": "box", "half": 0.5 * foot, "offset_x": 0.01},
+            )
+        )
+    return segs
+
+
+def _ellipsoid_vertices(semi, n_lat=9, n_lon=16) -> list[list[float]]:
+    verts = []
+    for i in range(n_lat + 1):
+        th = np.pi * i / n_lat
+        for j in range(n_lon if 0 < i < n_lat else 1):
+            ph = 2 * np.pi * j / n_lon
+            verts.append(
+                [
+                    semi[0] * np.sin(th) * np.cos(ph),
+                    semi[1] * np.sin(th) * np.sin(ph),
+                    semi[2] * np.cos(th),
+                ]
+            )
+    return verts
+
+
+def _collision_shape(client, seg: Segment, local_com: np.ndarray):
+    """Shape created in the link (joint) frame: its centre is the CoM plus a segment-axis offset."""
+    s = seg.shape
+    centre = local_com.copy()
+    if "offset" in s:
+        centre = centre + np.array([0.0, 0.0, s["offset"]])
+    if "offset_x" in s:
+        centre = centre + np.array([s["offset_x"], 0.0, 0.0])
+    kw = {"collisionFramePosition": centre.tolist()}
+    if s["type"] == "ellipsoid":
+        return client.createCollisionShape(
+            client.GEOM_MESH, vertices=_ellipsoid_vertices(s["semi"]), **kw
+        )
+    if s["type"] == "capsule":
+        return client.createCollisionShape(
+            client.GEOM_CAPSULE, radius=s["radius"], height=s["length"], **kw
+        )
+    if s["type"] == "sphere":
+        return client.createCollisionShape(client.GEOM_SPHERE, radius=s["radius"], **kw)
+    if s["type"] == "box":
+        return client.createCollisionShape(client.GEOM_BOX, halfExtents=list(s["half"]), **kw)
+    raise ValueError(f"occupant: unknown shape type {s['type']!r} for segment {seg.name}")
+
+
+class Occupant:
+    """The occupant multibody plus its passive-joint torque law."""
+
+    def __init__(self, client, occ: dict, steering_grips):
+        self.client = client
+        self.segments = build_segments(occ, steering_grips)
+        self.index = {seg.name: i - 1 for i, seg in enumerate(self.segments)}  # base = -1
+        by_name = {seg.name: seg for seg in self.segments}
+        base = self.segments[0]
+        # Every link frame is aligned with its segment axes; the link-frame origin is the joint.
+        base_shape = _collision_shape(client, base, np.zeros(3))
+        masses, shapes, positions, orients, inert_pos, parents, types, axes = ([] for _ in range(8))
+        for seg in self.segments[1:]:
+            parent = by_name[seg.parent]
+            origin_p = parent.com_world if parent.parent is None else parent.joint_world
+            rel_pos = parent.axes.T @ (seg.joint_world - origin_p)
+            rel_rot = parent.axes.T @ seg.axes
+            local_com = seg.axes.T @ (seg.com_world - seg.joint_world)
+            masses.append(seg.mass_kg)
+            shapes.append(_collision_shape(client, seg, local_com))
+            positions.append(rel_pos.tolist())
+            orients.append(quat_from_matrix(rel_rot))
+            inert_pos.append(local_com.tolist())
+            parents.append(self.index[seg.parent] + 1)
+            types.append(
+                client.JOINT_SPHERICAL if seg.joint == SPHERICAL else client.JOINT_REVOLUTE
+            )
+            axes.append([0.0, 1.0, 0.0])  # revolute joints flex about the segment y axis
+        self.body = client.createMultiBody(
+            baseMass=base.mass_kg,
+            baseCollisionShapeIndex=base_shape,
+            basePosition=base.com_world.tolist(),
+            baseInertialFramePosition=[0.0, 0.0, 0.0],
+            linkMasses=masses,
+            linkCollisionShapeIndices=shapes,
+            linkVisualShapeIndices=[-1] * len(masses),
+            linkPositions=positions,
+            linkOrientations=orients,
+            linkInertialFramePositions=inert_pos,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * len(masses),
+            linkParentIndices=parents,
+            linkJointTypes=types,
+            linkJointAxis=axes,
+        )
+        client.changeDynamics(self.body, -1, localInertiaDiagonal=base.inertia_diag.tolist())
+        for seg in self.segments[1:]:
+            client.changeDynamics(
+                self.body, self.index[seg.name], localInertiaDiagonal=seg.inertia_diag.tolist()
+            )
+        for link in range(-1, len(masses)):
+            client.changeDynamics(
+                self.body,
+                link,
+                lateralFriction=occ["self_contact_friction"],
+                linearDamping=0.0,
+                angularDamping=0.0,
+                maxJointVelocity=1000.0,
+            )
+        self.joint_indices = list(range(len(masses)))
+        self._setup_joint_law(occ)
+        self._free_joints()
+
+    def _setup_joint_law(self, occ: dict) -> None:
+        joints = occ["joints"]
+        factor = float(occ["limit_stiffness_factor"])
+        self.spherical = [self.index[s.name] for s in self.segments[1:] if s.joint == SPHERICAL]
+        self.revolute = [self.index[s.name] for s in self.segments[1:] if s.joint == REVOLUTE]
+
+        def table(indices, ndof):
+            k, c, r = [], [], []
+            for i in indices:
+                cls = self.segments[i + 1].joint_class
+                if cls not in joints:
+                    raise KeyError(f"buck config: missing key occupant.joints.{cls}")
+                spec = joints[cls]
+                for key in ("stiffness", "damping", "range"):
+                    if len(spec[key]) != ndof:
+                        raise ValueError(
+                            f"buck config: occupant.joints.{cls}.{key} needs {ndof} values"
+                        )
+                k.append(spec["stiffness"])
+                c.append(spec["damping"])
+                r.append(spec["range"])
+            return np.array(k, float), np.array(c, float), np.array(r, float)
+
+        self.k_sph, self.c_sph, self.r_sph = table(self.spherical, 3)
+        self.k_rev, self.c_rev, self.r_rev = table(self.revolute, 1)
+        self.limit_factor = factor
+        self.order = self.spherical + self.revolute
+
+    def _free_joints(self) -> None:
+        """Switch off pybullet's default joint motors so only our torques act."""
+        c = self.client
+        c.setJointMotorControlMultiDofArray(
+            self.body,
+            self.spherical,
+            c.POSITION_CONTROL,
+            targetPositions=[[0, 0, 0, 1]] * len(self.spherical),
+            forces=[[0.0, 0.0, 0.0]] * len(self.spherical),
+        )
+        c.setJointMotorControlArray(
+            self.body, self.revolute, c.VELOCITY_CONTROL, forces=[0.0] * len(self.revolute)
+        )
+
+    def _soft(self, q, k, r):
+        """Linear spring inside the range, limit_factor times stiffer beyond it."""
+        excess = np.sign(q) * np.maximum(np.abs(q) - r, 0.0)
+        return -k * q - (self.limit_factor - 1.0) * k * excess
+
+    def apply_joint_torques(self) -> None:
+        c = self.client
+        states = c.getJointStatesMultiDof(self.body, self.order)
+        ns = len(self.spherical)
+        quat = np.array([s[0] for s in states[:ns]])
+        omega = np.array([s[1] for s in states[:ns]])
+        vec, w = quat[:, :3], quat[:, 3:4]
+        # rotation vector of the joint quaternion (w >= 0 branch)
+        sgn = np.where(w < 0.0, -1.0, 1.0)
+        vec, w = vec * sgn, w * sgn
+        norm = np.linalg.norm(vec, axis=1, keepdims=True)
+        angle = 2.0 * np.arctan2(norm, w)
+        rotvec = np.where(norm > 1e-12, vec * angle / np.maximum(norm, 1e-12), 2.0 * vec)
+        tau_s = self._soft(rotvec, self.k_sph, self.r_sph) - self.c_sph * omega
+        q_r = np.array([s[0][0] for s in states[ns:]])[:, None]
+        qd_r = np.array([s[1][0] for s in states[ns:]])[:, None]
+        tau_r = self._soft(q_r, self.k_rev, self.r_rev) - self.c_rev * qd_r
+        c.setJointMotorControlMultiDofArray(
+            self.body,
+            self.order,
+            c.TORQUE_CONTROL,
+            forces=tau_s.tolist() + tau_r.tolist(),
+        )
+
+    # ---- state access ----
+    def link(self, name: str) -> int:
+        if name not in self.index:
+            raise KeyError(f"occupant has no segment '{name}' (have: {', '.join(self.index)})")
+        return self.index[name]
+
+    def get_state(self):
+        """(base pos, base orn, base lin vel, base ang vel, joint states) for caching."""
+        c = self.client
+        pos, orn = c.getBasePositionAndOrientation(self.body)
+        lin, ang = c.getBaseVelocity(self.body)
+        joints = c.getJointStatesMultiDof(self.body, self.joint_indices)
+        return pos, orn, lin, ang, [(j[0], j[1]) for j in joints]
+
+    def set_state(self, state) -> None:
+        c = self.client
+        pos, orn, lin, ang, joints = state
+        c.resetBasePositionAndOrientation(self.body, pos, orn)
+        c.resetBaseVelocity(self.body, lin, ang)
+        for i, (q, qd) in zip(self.joint_indices, joints):
+            c.resetJointStateMultiDof(self.body, i, list(q), list(qd))

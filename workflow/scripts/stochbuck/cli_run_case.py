@@ -1,0 +1,131 @@
+"""`stochbuck run-case`: one crash through the pybullet buck, optionally rendered.
+
+    stochbuck run-case --delta-v-kmh 56 --pdof-deg -30 [--age-years 45] [--set key=value ...]
+                       [--image out.png] [--json]
+
+Unspecified parameters take their nominal values (catalogue medians, EV means at the given
+delta-V, no intrusion). --set also takes the switches airbag_enabled, pretensioner_enabled and
+limiter_enabled (true/false), e.g. for a sled test with a plain belt.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .buck import load_buck_config, run_sample
+from .buck.run import PEAK_COLUMNS, SWITCHES
+from .parameters import load_parameter_catalogue, nominal_sample
+from .pulse import load_pulse_basis
+
+JSON_COLUMNS = [c for c in PEAK_COLUMNS if c not in ("head_excursion_mm", "pelvis_excursion_mm")]
+JSON_COLUMNS = JSON_COLUMNS[: PEAK_COLUMNS.index("runtime_s") + 1] + [
+    "head_excursion_mm",
+    "pelvis_excursion_mm",
+]
+
+
+def _parse_sets(items, catalogue) -> tuple[dict, dict]:
+    """--set key=value pairs -> (parameter overrides, switches); unknown keys are errors."""
+    params, switches = {}, {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"--set expects key=value, got {item!r}")
+        key, value = (part.strip() for part in item.split("=", 1))
+        if key in SWITCHES:
+            if value.lower() not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
+                raise ValueError(f"--set {key}: expected true or false, got {value!r}")
+            switches[key] = value.lower() in ("true", "1", "yes", "on")
+        elif key in catalogue:
+            try:
+                params[key] = float(value)
+            except ValueError as err:
+                raise ValueError(f"--set {key}: not a number: {value!r}") from err
+        else:
+            known = ", ".join(list(catalogue) + list(SWITCHES))
+            raise ValueError(f"--set: unknown key {key!r} (expected one of: {known})")
+    return params, switches
+
+
+def run_case(args: argparse.Namespace) -> int:
+    catalogue = load_parameter_catalogue(args.parameters)
+    params, switches = _parse_sets(args.set, catalogue)
+    overrides = {"delta_v_kmh": args.delta_v_kmh, "pdof_deg": args.pdof_deg, **params}
+    sample = nominal_sample(catalogue, overrides)
+    sample.update(switches)
+    sample["age_years"] = args.age_years
+    cfg = load_buck_config(args.buck_config)
+    basis_path = Path(args.pulse_basis or cfg["pulse_basis_file"])
+    basis = load_pulse_basis(basis_path)
+    result = run_sample(sample, cfg, basis)
+    if args.image:
+        t_peak = result.peaks["peak_chest_load_ms"]
+        stop = t_peak * 1e-3 if math.isfinite(t_peak) else None
+        run_sample(sample, cfg, basis, stop_at_s=stop, image_path=args.image)
+    peaks = result.peaks
+    if args.json:
+        out = {}
+        for key in JSON_COLUMNS:
+            value = peaks[key]
+            if isinstance(value, float) and not math.isfinite(value):
+                value = None
+            elif hasattr(value, "item"):
+                value = value.item()
+            out[key] = value
+        print(json.dumps(out))
+    else:
+        print(
+            f"run-case: delta-V {args.delta_v_kmh} km/h, PDOF {args.pdof_deg} deg: "
+            f"{peaks['status']} ({peaks['runtime_s']:.2f} s)"
+        )
+        for key in PEAK_COLUMNS:
+            if key.startswith("rib_strain") or key in ("sample", "status", "runtime_s"):
+                continue
+            print(f"  {key:<30} {peaks[key]}")
+        if args.image:
+            print(f"  image at peak chest load: {args.image}")
+    return 0 if peaks["status"] == "ok" else 1
+
+
+def register(subparsers) -> None:
+    cmd = subparsers.add_parser("run-case", help="one crash through the pybullet buck")
+    cmd.add_argument("--delta-v-kmh", type=float, required=True)
+    cmd.add_argument("--pdof-deg", type=float, required=True)
+    cmd.add_argument(
+        "--age-years",
+        type=float,
+        default=45.0,
+        help="occupant age (recorded; risk uses it, the mechanics do not)",
+    )
+    cmd.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a catalogue parameter or switch (repeatable)",
+    )
+    cmd.add_argument("--image", help="PNG snapshot at peak chest load")
+    cmd.add_argument("--json", action="store_true", help="print the peaks as one JSON object")
+    cmd.add_argument("--parameters", default="config/parameters.yaml")
+    cmd.add_argument("--buck-config", default="config/buck.yaml")
+    cmd.add_argument("--pulse-basis", default=None, help="default: buck.yaml pulse_basis_file")
+    cmd.set_defaults(func=run_case)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="stochbuck")
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(
+        ["run-case", *(argv or [])] if argv and argv[0] != "run-case" else argv
+    )
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, KeyError, FileNotFoundError) as err:
+        print(f"stochbuck run-case: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
