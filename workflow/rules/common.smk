@@ -1,3 +1,5 @@
+from pathlib import Path
+
 # Shared helpers for the rules: paths and which optional inputs a phase needs.
 
 
@@ -6,3 +8,15 @@ def fitted_parameters_input(wildcards):
     if uses_fitted(config["parameters_file"]):
         return config["fitted_parameters_file"]
     return []
+
+
+def field_input_files(wildcards):
+    """The NASS/CDS files the configured field data consist of (so edits rerun the fits)."""
+    field = config["field_data"]
+    root = Path(field["nass_dir"])
+    files = []
+    if field["occupants_file"]:
+        files.append(root / field["occupants_file"])
+    for table in field["yearly_tables"]:
+        files += sorted(root.glob(f"{table['prefix']}*.csv"))
+    return [str(f) for f in files]

@@ -2,18 +2,6 @@
 # (results/fitting/fitted_parameters.yaml, used by `source: fitted` entries) and Figures 21-24.
 
 
-def field_input_files(wildcards):
-    """The NASS/CDS files the configured field data consist of (so edits rerun the fits)."""
-    field = config["field_data"]
-    root = Path(field["nass_dir"])
-    files = []
-    if field["occupants_file"]:
-        files.append(root / field["occupants_file"])
-    for table in field["yearly_tables"]:
-        files += sorted(root.glob(f"{table['prefix']}*.csv"))
-    return [str(f) for f in files]
-
-
 rule fit_field:
     input:
         field_input_files,
