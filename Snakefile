@@ -26,6 +26,7 @@ include: "workflow/rules/risk.smk"
 include: "workflow/rules/pulse.smk"
 include: "workflow/rules/fitting.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/validation.smk"
 
 
 rule validate:

@@ -38,6 +38,15 @@ pulse:
   library_seed: 2015
   n_eigvecs: 10
 
+# Population validation (phase 4): replicates of the under-reporting recode and of the WinSMASH
+# error (thesis: 100 each), the under-reporting rates (share of true injuries missed) and the
+# WinSMASH error model dV_winsmash = factor * dV_true + N(0, sd) (Funk et al. 2008).
+validation:
+  n_replicates: 100
+  under_reporting_rates: [0.5, 0.7]
+  winsmash_factor: 0.81
+  winsmash_sd_kmh: 8.6
+
 # Simulation batch size: samples per job (one pybullet client per job). A sample's result does
 # not depend on the batch it runs in.
 batch_size: 50

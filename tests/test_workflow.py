@@ -109,28 +109,62 @@ def test_bad_config_fails_with_the_key(workdir):
     assert "n_samples: -3 must be >= 1" in result.stdout + result.stderr
 
 
-def test_risk_rules_on_given_peaks(finished_workdir):
-    """The risk phase through snakemake on a peaks table (as the simulation phase writes it)."""
+def test_risk_and_validation_rules_on_given_peaks(finished_workdir):
+    """Risk and validation phases through snakemake on a peaks table whose rib strains grow with
+    delta-V (as the simulation phase would write it): the chain must recover that trend."""
     from stochbuck import risk
 
     samples = pd.read_parquet(finished_workdir / "results/design/samples.parquet")
     rng = np.random.default_rng(0)
     peaks = pd.DataFrame({"sample": samples["sample"], "status": "ok"})
+    dv = samples["delta_v_kmh"].to_numpy()
     for column in risk.rib_columns():
-        peaks[column] = rng.uniform(0.0, 0.03, len(samples))
-    peaks.loc[3, "status"] = "blow_up"
+        peaks[column] = np.clip(4e-4 * dv + rng.normal(0, 2e-3, len(dv)), 0, None)
+    peaks.loc[3, "status"] = "blow-up (test)"
     (finished_workdir / "results/simulation").mkdir(parents=True, exist_ok=True)
     peaks.to_parquet(finished_workdir / "results/simulation/peaks.parquet", index=False)
-    targets = ["results/risk/risk.parquet", "results/figures/fig38_rib_fracture_probability.csv"]
-    run_snakemake(finished_workdir, *targets)
+    targets = [
+        "results/risk/risk.parquet",
+        "results/figures/fig38_rib_fracture_probability.csv",
+        "results/validation/summary.md",
+    ]
+    # the peaks table stands in for the simulation phase: do not let snakemake rerun it
+    downstream = ["weibull_fit", "risk", "rib_probability_figure", "simulation_risk_curves"]
+    downstream += ["full_regression", "validation_summary", "field_risk_curves", "fit_field"]
+    run_snakemake(finished_workdir, *targets, "--allowed-rules", *downstream)
     table = pd.read_parquet(finished_workdir / targets[0])
     # configured ages 30 and 70 plus each sample's own age
     assert len(table) == 3 * len(samples)
     assert set(table["age_source"]) == {"configured", "sampled"}
     flagged = table[table["sample"] == 3]
-    assert (flagged["status"] == "blow_up").all() and flagged["p_ais3"].isna().all()
+    assert (flagged["status"] == "blow-up (test)").all() and flagged["p_ais3"].isna().all()
     at30 = table[(table.age_years == 30) & (table.status == "ok")].set_index("sample")
     at70 = table[(table.age_years == 70) & (table.status == "ok")].set_index("sample")
     assert (at70["p_ais3"] >= at30["p_ais3"]).all()
     fig38 = pd.read_csv(finished_workdir / targets[1], index_col=0)
     assert fig38.loc["sum", "inboard"] == pytest.approx(fig38.drop("sum")["inboard"].sum())
+
+    regression = pd.read_csv(finished_workdir / "results/validation/full_regression.csv")
+    assert list(regression.columns) == [
+        "term",
+        "estimate",
+        "std_error",
+        "p_value",
+        "practical_significance",
+    ]
+    assert set(regression["term"]) == {"Intercept", *samples.columns.drop("sample")}
+    # strains grow with delta-V, so the simulated AIS3+ risk must too; WinSMASH scatter flattens
+    coef = pd.read_csv(finished_workdir / "results/validation/simulation_coefficients.csv")
+    slope = coef[(coef.term == "delta_v_kmh") & (coef.outcome == "ais3")].set_index("source")
+    true_slope = slope.loc["simulation, true delta-V", "estimate"]
+    assert true_slope > 0
+    assert slope.loc["simulation, WinSMASH delta-V", "estimate"] < true_slope
+    summary = (finished_workdir / targets[2]).read_text()
+    assert "blow-up (test)" in summary
+    assert "No field data were given" not in summary  # the test config has field data
+    for figure in (
+        "fig33_field_vs_simulation",
+        "fig34_under_reporting",
+        "fig40_practical_significance",
+    ):
+        assert (finished_workdir / f"results/figures/{figure}.png").exists()

@@ -9,6 +9,11 @@ parameters_file: config/parameters.yaml
 # this path against the repository root.
 field_data:
   nass_dir: ../shared/data/nass
+validation:
+  n_replicates: 10
+  under_reporting_rates: [0.5, 0.7]
+  winsmash_factor: 0.81
+  winsmash_sd_kmh: 8.6
 bolt:
   diameter_mean_mm: 10.0
   diameter_sd_mm: 1.0

@@ -30,6 +30,18 @@ properties:
       library_cases: {type: integer, minimum: 20}
       library_seed: {type: integer, minimum: 0}
       n_eigvecs: {type: integer, minimum: 3, maximum: 20}
+  validation:
+    type: object
+    additionalProperties: false
+    default: {n_replicates: 100, under_reporting_rates: [0.5, 0.7], winsmash_factor: 0.81, winsmash_sd_kmh: 8.6}
+    properties:
+      n_replicates: {type: integer, minimum: 1, default: 100}
+      under_reporting_rates:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        default: [0.5, 0.7]
+      winsmash_factor: {type: number, exclusiveMinimum: 0, default: 0.81}
+      winsmash_sd_kmh: {type: number, minimum: 0, default: 8.6}
   batch_size: {type: integer, minimum: 1}
   buck_file: {type: string, default: config/buck.yaml}
   parameters_file: {type: string}

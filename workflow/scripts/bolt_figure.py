@@ -2,7 +2,8 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821
+sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
+sys.stderr = open(snakemake.log[0], "w")
 
 from stochbuck.bolt import bolt_monte_carlo  # noqa: E402
 from stochbuck.plots import plot_bolt_monte_carlo  # noqa: E402

@@ -2,7 +2,8 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821
+sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
+sys.stderr = open(snakemake.log[0], "w")
 
 from stochbuck.design import sample_design  # noqa: E402
 from stochbuck.distributions import Marginal  # noqa: E402

@@ -4,6 +4,7 @@ import sys
 import warnings
 from pathlib import Path
 
+sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
 sys.stderr = open(snakemake.log[0], "w")
 warnings.simplefilter("always")
 warnings.showwarning = lambda msg, cat, *a, **k: print(f"{cat.__name__}: {msg}", file=sys.stderr)

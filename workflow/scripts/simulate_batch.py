@@ -2,6 +2,7 @@
 
 import sys
 
+sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
 sys.stderr = open(snakemake.log[0], "w")
 
 import pandas as pd

@@ -1,0 +1,84 @@
+# Phase 4: population-based validation: field risk curves (with under-reporting), simulated
+# curves with WinSMASH error, the full regression, Figures 33, 34, 39, 40 and summary.md.
+
+
+rule field_risk_curves:
+    input:
+        cases="results/fitting/field_cases.parquet",
+    output:
+        curves="results/validation/field_curves.csv",
+        coefficients="results/validation/field_coefficients.csv",
+        selection="results/validation/field_term_selection.csv",
+        fig34=report(
+            "results/figures/fig34_under_reporting.png",
+            caption="../report/fig34_under_reporting.rst",
+            category="Validation",
+        ),
+    log:
+        "logs/validation/field_risk_curves.log",
+    params:
+        ages_years=config["risk_ages_years"],
+        validation=config["validation"],
+        seed=config["seed"],
+    script:
+        "../scripts/field_risk_curves.py"
+
+
+rule simulation_risk_curves:
+    input:
+        risk="results/risk/risk.parquet",
+        samples="results/design/samples.parquet",
+    output:
+        curves="results/validation/simulation_curves.csv",
+        coefficients="results/validation/simulation_coefficients.csv",
+        fig39=report(
+            "results/figures/fig39_true_vs_winsmash_delta_v.png",
+            caption="../report/fig39_true_vs_winsmash_delta_v.rst",
+            category="Validation",
+        ),
+    log:
+        "logs/validation/simulation_risk_curves.log",
+    params:
+        ages_years=config["risk_ages_years"],
+        validation=config["validation"],
+        seed=config["seed"],
+    script:
+        "../scripts/simulation_risk_curves.py"
+
+
+rule full_regression:
+    input:
+        risk="results/risk/risk.parquet",
+        samples="results/design/samples.parquet",
+    output:
+        table="results/validation/full_regression.csv",
+        meta="results/validation/full_regression_meta.yaml",
+        fig40=report(
+            "results/figures/fig40_practical_significance.png",
+            caption="../report/fig40_practical_significance.rst",
+            category="Validation",
+        ),
+    log:
+        "logs/validation/full_regression.log",
+    script:
+        "../scripts/full_regression.py"
+
+
+rule validation_summary:
+    input:
+        unpack(validation_summary_inputs),
+    output:
+        summary="results/validation/summary.md",
+        headline="results/validation/headline.csv",
+        fig33=report(
+            "results/figures/fig33_field_vs_simulation.png",
+            caption="../report/fig33_field_vs_simulation.rst",
+            category="Validation",
+        ),
+    log:
+        "logs/validation/validation_summary.log",
+    params:
+        ages_years=config["risk_ages_years"],
+        nass_dir=config["field_data"]["nass_dir"],
+    script:
+        "../scripts/validation_summary.py"

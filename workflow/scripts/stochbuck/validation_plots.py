@@ -1,0 +1,212 @@
+"""Figures of the population-based validation (thesis Figures 33, 34, 39 and 40).
+
+Each function reads the common curve table of `stochbuck.validation` (`CURVE_COLUMNS`), saves
+one PNG at `path` and returns a one-line caption for the report. Sources that are absent
+(e.g. no field data) are left out and said so in the figure title.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless workflow: never open a display
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.patches import Patch
+
+from stochbuck.validation import (
+    AGES_YEARS,
+    CURVE_COLUMNS,
+    OUTCOMES,
+    SOURCE_FIELD,
+    SOURCE_SIM_TRUE,
+    SOURCE_SIM_WINSMASH,
+    FullRegression,
+)
+
+LEVEL_NAMES = {"ais2": "AIS2+", "ais3": "AIS3+"}
+UNDER_REPORTED_COLORS = ("C1", "C3", "C4", "C5")
+
+
+def _check(curves: pd.DataFrame) -> None:
+    missing = [c for c in CURVE_COLUMNS if c not in curves.columns]
+    if missing:
+        raise ValueError(f"curve table: column(s) {missing} missing")
+
+
+def _select(curves: pd.DataFrame, source: str, outcome: str, age: float) -> pd.DataFrame:
+    rows = (
+        curves["source"].eq(source)
+        & curves["outcome"].eq(outcome)
+        & np.isclose(curves["age_years"].astype(float), float(age))
+    )
+    return curves[rows].sort_values("delta_v_kmh")
+
+
+def _line(ax, curve: pd.DataFrame, label: str, band: bool, **style) -> None:
+    if curve.empty:
+        return
+    name = f"{label}: {curve['outcome_label'].iloc[0]}"
+    (line,) = ax.plot(curve["delta_v_kmh"], curve["p"], label=name, **style)
+    if band:
+        ax.fill_between(
+            curve["delta_v_kmh"],
+            curve["lo"],
+            curve["hi"],
+            color=line.get_color(),
+            alpha=0.15,
+            label=curve["band"].iloc[0],
+        )
+
+
+def _under_reported_sources(curves: pd.DataFrame) -> list[tuple[float, str]]:
+    rows = curves[curves["source"].ne(SOURCE_FIELD) & curves["under_reporting_rate"].gt(0)]
+    pairs = rows[["under_reporting_rate", "source"]].drop_duplicates()
+    return sorted(pairs.itertuples(index=False, name=None))
+
+
+def _panels(ages: Sequence[float]):
+    fig, axes = plt.subplots(
+        len(OUTCOMES), len(ages), figsize=(5.2 * len(ages), 4.0 * len(OUTCOMES)), squeeze=False
+    )
+    return fig, axes
+
+
+def _finish_axis(ax, outcome: str, age: float | None) -> None:
+    level = LEVEL_NAMES[outcome]
+    ax.set_xlabel("delta-V (km/h)")
+    ax.set_ylabel(f"{level} risk (-)")
+    ax.set_title(f"{level}" + ("" if age is None else f", {age:g}-year-old"))
+    ax.set_ylim(0.0, 1.0)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize="x-small", loc="lower right")
+
+
+def _save(fig, path: str | Path, title: str) -> None:
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_field_vs_simulation(
+    curves: pd.DataFrame, path: str | Path, ages_years: Sequence[float] = AGES_YEARS
+) -> str:
+    """Thesis Figure 33: simulation (WinSMASH delta-V, averaged) vs field curves."""
+    _check(curves)
+    has_field = curves["source"].eq(SOURCE_FIELD).any()
+    fig, axes = _panels(ages_years)
+    for i, outcome in enumerate(OUTCOMES):
+        for j, age in enumerate(ages_years):
+            ax = axes[i, j]
+            sim = _select(curves, SOURCE_SIM_WINSMASH, outcome, age)
+            _line(ax, sim, "simulation, WinSMASH delta-V", False, color="C0", lw=2)
+            _line(ax, _select(curves, SOURCE_FIELD, outcome, age), "field", True, color="k")
+            for k, (rate, source) in enumerate(_under_reported_sources(curves)):
+                color = UNDER_REPORTED_COLORS[k % len(UNDER_REPORTED_COLORS)]
+                field = _select(curves, source, outcome, age)
+                _line(
+                    ax,
+                    field,
+                    f"field, {100 * rate:g} % under-reported",
+                    False,
+                    color=color,
+                    ls="--",
+                )
+            _finish_axis(ax, outcome, age)
+    note = "" if has_field else " (no field data given: simulation only)"
+    _save(fig, path, "Field vs simulated risk curves" + note)
+    return (
+        "Thesis Figure 33: risk vs delta-V, simulation (averaged over WinSMASH-error replicates) "
+        "vs field logistic regression with 95 % band and under-reported field curves" + note + "."
+    )
+
+
+def plot_under_reporting(
+    curves: pd.DataFrame, path: str | Path, ages_years: Sequence[float] = AGES_YEARS
+) -> str:
+    """Thesis Figure 34: field curves at 0 % and at each simulated under-reporting rate."""
+    _check(curves)
+    has_field = curves["source"].eq(SOURCE_FIELD).any()
+    fig, axes = _panels(ages_years)
+    for i, outcome in enumerate(OUTCOMES):
+        for j, age in enumerate(ages_years):
+            ax = axes[i, j]
+            field = _select(curves, SOURCE_FIELD, outcome, age)
+            _line(ax, field, "field, as coded (0 %)", True, color="k")
+            for k, (rate, source) in enumerate(_under_reported_sources(curves)):
+                color = UNDER_REPORTED_COLORS[k % len(UNDER_REPORTED_COLORS)]
+                label = f"field, {100 * rate:g} % under-reported"
+                _line(ax, _select(curves, source, outcome, age), label, True, color=color)
+            if not has_field:
+                ax.text(0.5, 0.5, "no field data given", ha="center", transform=ax.transAxes)
+            _finish_axis(ax, outcome, age)
+    _save(fig, path, "Field risk curves with simulated under-reporting of injuries")
+    return (
+        "Thesis Figure 34: field risk curves as coded and after recoding non-injured cases to "
+        "represent under-reporting (mean of the replicate curves, central 95 % shaded)."
+    )
+
+
+def plot_true_vs_winsmash(
+    curves: pd.DataFrame, path: str | Path, ages_years: Sequence[float] = AGES_YEARS
+) -> str:
+    """Thesis Figure 39: simulated curves on the true and on the WinSMASH delta-V."""
+    _check(curves)
+    fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(5.4 * len(OUTCOMES), 4.2), squeeze=False)
+    for i, outcome in enumerate(OUTCOMES):
+        ax = axes[0, i]
+        for j, age in enumerate(ages_years):
+            color = f"C{j}"
+            true = _select(curves, SOURCE_SIM_TRUE, outcome, age)
+            winsmash = _select(curves, SOURCE_SIM_WINSMASH, outcome, age)
+            _line(ax, true, f"true delta-V, {age:g} y", False, color=color)
+            _line(ax, winsmash, f"WinSMASH delta-V, {age:g} y", False, color=color, ls="--")
+        _finish_axis(ax, outcome, None)
+    _save(fig, path, "Simulated risk on true vs WinSMASH-estimated delta-V")
+    return (
+        "Thesis Figure 39: simulated risk curves fitted on the true delta-V and on WinSMASH "
+        "delta-V (0.81 x true + N(0, 8.6 km/h), averaged over replicates): scatter flattens "
+        "the curve, the bias moves it to lower delta-V."
+    )
+
+
+def plot_practical_significance(regression: FullRegression, path: str | Path) -> str:
+    """Thesis Figure 40: practical significance of every estimated parameter, bar chart."""
+    ranking = regression.ranking()
+    fig, ax = plt.subplots(figsize=(7.0, 0.28 * max(len(ranking), 8) + 1.5))
+    if ranking.empty:
+        ax.text(0.5, 0.5, f"no estimate: {regression.status}", ha="center", wrap=True)
+        ax.set_axis_off()
+    else:
+        order = ranking.iloc[::-1]
+        positive = order["estimate"] > 0
+        colors = np.where(positive, "C3", "C0")
+        ax.barh(order["term"], order["practical_significance"], color=colors)
+        handles = [
+            Patch(color="C3", label="estimate > 0 (raises risk)"),
+            Patch(color="C0", label="estimate < 0 (lowers risk)"),
+        ]
+        ax.set_xlabel("practical significance (-), |estimate| x central 95 % width, normalised")
+        ax.set_ylabel("parameter")
+        ax.set_xlim(0.0, 1.05)
+        ax.legend(handles=handles, fontsize="small", loc="lower right")
+        ax.grid(axis="x", alpha=0.3)
+    ax.set_title(
+        f"{regression.outcome_label}: practical significance\n({regression.rows}, "
+        f"n = {regression.n_samples})",
+        fontsize="medium",
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return (
+        "Thesis Figure 40: practical significance of each parameter in the full regression of "
+        f"{regression.outcome_label} (status: {regression.status})."
+    )

@@ -1,0 +1,52 @@
+"""Rule `validation_summary`: headline numbers, summary.md and Figure 33."""
+
+import sys
+
+sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
+sys.stderr = open(snakemake.log[0], "w")
+
+import pandas as pd
+import yaml
+
+from stochbuck import validation
+from stochbuck.validation_plots import plot_field_vs_simulation
+
+sm = snakemake
+ages = sm.params.ages_years
+curves = [pd.read_csv(sm.input.simulation_curves)]
+coefficients = [pd.read_csv(sm.input.simulation_coefficients)]
+field = "field_curves" in sm.input.keys()
+if field:
+    curves.append(pd.read_csv(sm.input.field_curves))
+    coefficients.append(pd.read_csv(sm.input.field_coefficients))
+curves = pd.concat(curves, ignore_index=True)
+headline = validation.headline_table(curves, pd.concat(coefficients, ignore_index=True))
+headline.to_csv(sm.output.headline, index=False)
+
+with open(sm.input.regression_meta) as handle:
+    meta = yaml.safe_load(handle)
+regression = validation.FullRegression(
+    table=pd.read_csv(sm.input.regression),
+    term_status=pd.Series(meta["term_status"]),
+    status=meta["status"],
+    outcome_label=meta["outcome_label"],
+    rows=meta["rows"],
+    n_samples=meta["n_samples"],
+)
+risk = pd.read_parquet(sm.input.risk)
+description = (
+    f"NASS/CDS from `{sm.params.nass_dir}`: survey-weighted logistic regression (RATWGT, PSU "
+    "clusters), terms by backward elimination at p < 0.05, with simulated under-reporting."
+    if field
+    else None
+)
+text = validation.summary_markdown(
+    headline,
+    regression,
+    validation.flagged_runs(risk),
+    field_description=description,
+    n_samples=int(risk["sample"].nunique()),
+)
+with open(sm.output.summary, "w") as handle:
+    handle.write(text)
+print(plot_field_vs_simulation(curves, sm.output.fig33, ages_years=ages), file=sys.stderr)
