@@ -37,6 +37,9 @@ rule validate:
         rules.weibull_fit.output,
         rules.pulse_analysis.output,
         rules.simulate.input,
+        rules.risk.output,
+        rules.rib_probability_figure.output,
+        rules.validation_summary.output,
         rules.fit_field.output if config["field_data"]["nass_dir"] else [],
 
 

@@ -52,6 +52,8 @@ validation:
 batch_size: 50
 # Buck, occupant, restraint and solver settings of the pybullet model.
 buck_file: config/buck.yaml
+# Spring-network rib cage that turns the thorax loads into 24 rib strains (docs/ribcage.md).
+ribcage_file: config/ribcage.yaml
 
 # Inputs. Relative paths are relative to the working directory (the repository root).
 parameters_file: config/parameters.yaml

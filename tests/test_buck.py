@@ -174,6 +174,10 @@ def test_cli_json_and_unknown_key(capsys):
         str(REPO / "config" / "buck.yaml"),
         "--pulse-basis",
         str(REPO / "resources" / "pulse_basis_lumped_mass.csv"),
+        "--ribcage-config",
+        str(REPO / "config" / "ribcage.yaml"),
+        "--age-years",
+        "70",
     ]
     assert cli_run_case.main(argv) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
@@ -186,7 +190,11 @@ def test_cli_json_and_unknown_key(capsys):
         "status",
     ):
         assert key in out
-    assert out["status"] == "ok" and out["rib_strain_in_1"] is None
+    assert out["status"] == "ok"
+    # the rib cage fills every strain, and the risk columns follow from them
+    assert all(out[f"rib_strain_{side}_{k}"] >= 0 for side in ("in", "out") for k in range(1, 13))
+    assert 0 <= out["p_ais3"] <= out["p_ais2"] <= 1
+    assert out["expected_nfr"] >= 0
 
     assert (
         cli_run_case.main(["--delta-v-kmh", "56", "--pdof-deg", "0", "--set", "no_such_key=1"]) == 2

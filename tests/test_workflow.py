@@ -53,6 +53,14 @@ def test_end_to_end_validate(finished_workdir):
     assert peaks.loc[peaks.status == "ok", "shoulder_belt_force_kn"].gt(0.5).all()
     counts = pd.read_csv(finished_workdir / "results/simulation/status_counts.csv")
     assert counts["n_samples"].sum() == 24
+    # the rib cage filled all 24 strains of every ok run, and the risk phase used them
+    ok = peaks[peaks.status == "ok"]
+    strains = ok.filter(like="rib_strain_")
+    assert strains.shape[1] == 24 and strains.notna().all().all() and (strains >= 0).all().all()
+    risk_table = pd.read_parquet(finished_workdir / "results/risk/risk.parquet")
+    configured = risk_table[(risk_table.age_source == "configured") & (risk_table.status == "ok")]
+    assert configured["p_ais3"].between(0, 1).all()
+    assert (finished_workdir / "results/validation/summary.md").stat().st_size > 500
     # the field path runs on the real NASS/CDS files the test config points at
     flow = pd.read_csv(finished_workdir / "results/fitting/cohort_flow.csv")
     assert flow["n"].iloc[0] == 32644 and flow["n"].is_monotonic_decreasing

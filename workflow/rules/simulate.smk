@@ -8,6 +8,7 @@ rule simulate_batch:
     input:
         samples="results/design/samples.parquet",
         buck=config["buck_file"],
+        ribcage=config["ribcage_file"],
         basis=config["pulse"]["basis_file"],
     output:
         peaks="results/simulation/batch_{batch}.parquet",

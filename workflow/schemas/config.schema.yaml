@@ -44,6 +44,7 @@ properties:
       winsmash_sd_kmh: {type: number, minimum: 0, default: 8.6}
   batch_size: {type: integer, minimum: 1}
   buck_file: {type: string, default: config/buck.yaml}
+  ribcage_file: {type: string, default: config/ribcage.yaml}
   parameters_file: {type: string}
   fitted_parameters_file: {type: string, default: results/fitting/fitted_parameters.yaml}
   field_data:

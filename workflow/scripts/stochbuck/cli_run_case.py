@@ -16,16 +16,29 @@ import math
 import sys
 from pathlib import Path
 
+from . import risk
 from .buck import load_buck_config, run_sample
 from .buck.run import PEAK_COLUMNS, SWITCHES
 from .parameters import load_parameter_catalogue, nominal_sample
 from .pulse import load_pulse_basis
+from .ribcage import RibCage
 
 JSON_COLUMNS = [c for c in PEAK_COLUMNS if c not in ("head_excursion_mm", "pelvis_excursion_mm")]
 JSON_COLUMNS = JSON_COLUMNS[: PEAK_COLUMNS.index("runtime_s") + 1] + [
     "head_excursion_mm",
     "pelvis_excursion_mm",
 ]
+RISK_COLUMNS = ["p_ais2", "p_ais3", "expected_nfr"]
+
+
+def _case_risk(peaks: dict, age_years: float) -> dict:
+    """AIS2+/AIS3+ and expected NFR of this case at its age (the pipeline's risk chain)."""
+    if peaks["status"] != "ok":
+        return {key: float("nan") for key in RISK_COLUMNS}
+    import pandas as pd
+
+    table = risk.risk_table(pd.DataFrame([peaks]), [age_years], risk.fit_weibull())
+    return {key: float(table.loc[0, key]) for key in RISK_COLUMNS}
 
 
 def _parse_sets(items, catalogue) -> tuple[dict, dict]:
@@ -60,15 +73,16 @@ def run_case(args: argparse.Namespace) -> int:
     cfg = load_buck_config(args.buck_config)
     basis_path = Path(args.pulse_basis or cfg["pulse_basis_file"])
     basis = load_pulse_basis(basis_path)
-    result = run_sample(sample, cfg, basis)
+    cage = RibCage.from_config(args.ribcage_config)
+    result = run_sample(sample, cfg, basis, rib_cage=cage)
     if args.image:
         t_peak = result.peaks["peak_chest_load_ms"]
         stop = t_peak * 1e-3 if math.isfinite(t_peak) else None
         run_sample(sample, cfg, basis, stop_at_s=stop, image_path=args.image)
-    peaks = result.peaks
+    peaks = {**result.peaks, **_case_risk(result.peaks, args.age_years)}
     if args.json:
         out = {}
-        for key in JSON_COLUMNS:
+        for key in JSON_COLUMNS + RISK_COLUMNS:
             value = peaks[key]
             if isinstance(value, float) and not math.isfinite(value):
                 value = None
@@ -85,6 +99,11 @@ def run_case(args: argparse.Namespace) -> int:
             if key.startswith("rib_strain") or key in ("sample", "status", "runtime_s"):
                 continue
             print(f"  {key:<30} {peaks[key]}")
+        for side in ("in", "out"):
+            strains = [peaks[f"rib_strain_{side}_{k}"] * 100 for k in range(1, 13)]
+            print(f"  rib strain {side:<3} ribs 1-12 [%]  " + " ".join(f"{v:.2f}" for v in strains))
+        for key in RISK_COLUMNS:
+            print(f"  {key + f' (age {args.age_years:g})':<30} {peaks[key]:.3f}")
         if args.image:
             print(f"  image at peak chest load: {args.image}")
     return 0 if peaks["status"] == "ok" else 1
@@ -110,6 +129,7 @@ def register(subparsers) -> None:
     cmd.add_argument("--json", action="store_true", help="print the peaks as one JSON object")
     cmd.add_argument("--parameters", default="config/parameters.yaml")
     cmd.add_argument("--buck-config", default="config/buck.yaml")
+    cmd.add_argument("--ribcage-config", default="config/ribcage.yaml")
     cmd.add_argument("--pulse-basis", default=None, help="default: buck.yaml pulse_basis_file")
     cmd.set_defaults(func=run_case)
 

@@ -283,11 +283,14 @@ def run_sample(
     with_pulse: bool = True,
     stop_at_s: float | None = None,
     image_path=None,
+    rib_cage=None,
 ) -> SampleResult:
     """Simulate one sample.
 
     with_pulse=False keeps the buck at rest (settling checks); stop_at_s ends the run early;
     image_path renders a PNG of the scene at the last step (TinyRenderer, offscreen).
+    rib_cage (a stochbuck.ribcage.RibCage) turns the recorded thorax loads into the 24 peak rib
+    strains and the chest deflection; without it those columns stay NaN.
     """
     start = time.perf_counter()
     sample = dict(sample)
@@ -303,6 +306,8 @@ def run_sample(
     finally:
         if own_client:
             client.disconnect()
+    if rib_cage is not None and result.status == "ok":
+        _fill_rib_strains(result, rib_cage)
     result.runtime_s = time.perf_counter() - start
     result.peaks["runtime_s"] = result.runtime_s
     return result
@@ -538,7 +543,21 @@ def _fill_peaks(peaks, hist, head0, thorax0, pelvis0, bag_contact_s, side_contac
     peaks["peak_chest_load_ms"] = float(hist["t_s"][int(np.argmax(hist["chest_load_n"]))]) / MM
 
 
-def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis) -> pd.DataFrame:
+def _fill_rib_strains(result: SampleResult, rib_cage) -> None:
+    """Replay the thorax load history through the rib cage (one-way: the rigid thorax carries
+    the restraint loads, the cage turns them into rib strains; see docs/ribcage.md)."""
+    from ..ribcage.replay import replay_history
+
+    replay = replay_history(rib_cage, result.thorax)
+    if replay.status != "ok":
+        result.status = f"rib cage {replay.status}"
+        result.peaks["status"] = result.status
+        return
+    result.peaks.update(replay.peak_rib_strains)
+    result.peaks["chest_deflection_mm"] = float(replay.chest_deflection_mm)
+
+
+def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis, rib_cage=None) -> pd.DataFrame:
     """One row per sample (PEAK_COLUMNS), reusing one DIRECT client for the whole batch."""
     records = samples.to_dict("records")
     for rec in records:
@@ -549,7 +568,8 @@ def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis) -> pd.DataF
         for i, rec in enumerate(records):
             rec.setdefault("sample", i)
             try:
-                rows.append(run_sample(rec, buck_config, pulse_basis, client=client).peaks)
+                result = run_sample(rec, buck_config, pulse_basis, client=client, rib_cage=rib_cage)
+                rows.append(result.peaks)
             except (NumericalFailure, FloatingPointError, ValueError, np.linalg.LinAlgError) as err:
                 peaks = _peaks_template(int(rec["sample"]))
                 peaks["status"] = f"failed: {err}"

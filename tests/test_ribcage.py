@@ -1,0 +1,264 @@
+"""Rib cage spring network: physical trends, PMHS calibration checks and integrator robustness."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from stochbuck import risk
+from stochbuck.ribcage import Airbag, ArmRest, Belt, RibCage
+from stochbuck.ribcage import calibration as cal
+from stochbuck.ribcage.loads import BeltState
+
+LEVELS = np.arange(1, 13)
+
+# A driver's shoulder belt in the thorax frame: from behind and above the outboard (+y) shoulder,
+# over the outboard clavicle, across the sternum and the inboard lower ribs to the buckle side.
+SHOULDER_BELT_M = np.array(
+    [
+        [-0.03, 0.34, 0.21],
+        [0.07, 0.09, 0.095],
+        [0.11, -0.02, -0.03],
+        [0.09, -0.095, -0.08],
+        [-0.13, -0.20, -0.56],
+    ]
+)
+DRIVER_AIRBAG = Airbag(np.array([0.36, 0.0, -0.02]), 0.30, 3.0e4)
+
+
+@pytest.fixture(scope="module")
+def cage() -> RibCage:
+    return RibCage.from_config()
+
+
+def sides(strain: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(inboard, outboard) strains by level 1..12."""
+    return strain[:12], strain[12:]
+
+
+def band(values: np.ndarray, lo: int, hi: int) -> np.ndarray:
+    return values[(LEVELS >= lo) & (LEVELS <= hi)]
+
+
+def test_peaks_follow_the_peaks_table_contract(cage):
+    cage.reset()
+    peaks = cage.peak_rib_strains()
+    assert list(peaks) == risk.rib_columns()
+    assert all(v == 0.0 for v in peaks.values())
+    cage.solve_static(Belt(cal.DIAGONAL_BELT_PATH_M, 500.0))
+    assert cage.ok
+    peaks = cage.peak_rib_strains()
+    assert all(np.isfinite(v) and v >= 0.0 for v in peaks.values())
+    assert max(peaks.values()) > 1e-3
+    assert cage.chest_deflection_mm() > 0.0
+
+
+def test_strain_rises_monotonically_with_belt_tension(cage):
+    strains = [cal.belt_loading(cage, t).rib_strain for t in (250.0, 500.0, 1000.0, 2000.0)]
+    peak = [s.max() for s in strains]
+    assert np.all(np.diff(peak) > 0.0)
+    # every rib's strain grows (or stays) as the tension grows
+    assert np.all(np.diff(np.vstack(strains), axis=0) >= -1e-9)
+
+
+def test_mid_sagittal_hub_gives_mirrored_strains(cage):
+    result = cal.hub_indentation(cage, 0.03)
+    inboard, outboard = sides(result.rib_strain)
+    assert result.rib_strain.max() > 1e-3
+    np.testing.assert_allclose(inboard, outboard, rtol=1e-6, atol=1e-10)
+    # and a diagonal belt does not
+    belt = cal.belt_loading(cage, 1000.0).rib_strain
+    assert np.max(np.abs(belt[:12] - belt[12:])) > 0.2 * belt.max()
+
+
+def test_shoulder_belt_and_airbag_load_upper_outboard_and_mid_inboard_ribs(cage):
+    # Thesis mechanism I: belt and airbag give an asymmetric pattern, outboard ribs 1-4 (under the
+    # shoulder portion of the belt) and inboard ribs 3-6 (where it crosses to the inboard hip).
+    cage.reset()
+    result = cage.solve_static([Belt(SHOULDER_BELT_M, 3000.0), DRIVER_AIRBAG])
+    assert result.converged
+    inboard, outboard = sides(result.rib_strain)
+    assert band(outboard, 1, 4).max() > 2.0 * band(outboard, 9, 12).max()
+    assert band(outboard, 1, 4).max() > 1.5 * band(inboard, 1, 4).max()
+    assert band(inboard, 3, 6).max() > 1.2 * band(inboard, 9, 12).max()
+    assert band(inboard, 4, 7).mean() > band(outboard, 4, 7).mean()
+
+
+def test_arm_rest_raises_lower_outboard_strains(cage):
+    # Thesis mechanism II: an arm rest at the height of ribs 9-11 bends the lower outboard ribs.
+    geom = cage.geometry
+    widest = []  # the most lateral skin point of each of the outboard ribs 9-11
+    for lvl in (9, 10, 11):
+        skin = geom.skin0_m[(geom.level == lvl) & (geom.side == 1)]
+        widest.append(skin[np.argmax(skin[:, 1])])
+    widest = np.array(widest)
+    lateral, z = widest[:, 1].min(), widest[:, 2].mean()
+    radius = 0.03
+    axis = np.array([0.0, lateral + radius - 0.03, z])  # 30 mm into the side of the chest
+    cage.reset()
+    result = cage.solve_static(ArmRest(axis, np.array([1.0, 0.0, 0.0]), radius, 2.0e7))
+    inboard, outboard = sides(result.rib_strain)
+    assert result.load.force_n[1] < -50.0  # pushes the chest inboard
+    assert band(outboard, 9, 11).max() > 3.0 * band(outboard, 1, 4).max()
+    assert band(outboard, 9, 11).max() > 3.0 * band(inboard, 9, 11).max()
+
+
+def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
+    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke.
+    result = cal.hub_indentation(cage, 0.025)
+    assert result.converged
+    assert 6.0 <= result.stroke_stiffness_n_per_mm <= 10.0
+
+
+def test_belt_is_stiffer_than_hub(cage):
+    # Kent et al. 2003/2004: diagonal belt loading about 3x stiffer than a 152 mm hub.
+    hub = cal.hub_indentation(cage, 0.025)
+    belt = cal.belt_loading(cage, 1000.0)
+    assert belt.stiffness_n_per_mm > hub.stiffness_n_per_mm  # same deflection measure
+    assert 2.0 <= belt.stiffness_n_per_mm / hub.stroke_stiffness_n_per_mm <= 4.5
+
+
+def test_free_parameters_are_bounded_and_act_physically():
+    soft = RibCage.from_config(overrides={"cartilage_stiffness_scale": 0.5})
+    stiff = RibCage.from_config(overrides={"cartilage_stiffness_scale": 2.0})
+    k_soft = cal.hub_indentation(soft, 0.025).stiffness_n_per_mm
+    k_stiff = cal.hub_indentation(stiff, 0.025).stiffness_n_per_mm
+    assert k_stiff > 1.2 * k_soft
+    thin = RibCage.from_config(overrides={"section_scale": 0.85})
+    thick = RibCage.from_config(overrides={"section_scale": 1.15})
+    assert (
+        cal.hub_indentation(thick, 0.025).stiffness_n_per_mm
+        > cal.hub_indentation(thin, 0.025).stiffness_n_per_mm
+    )
+    with pytest.raises(ValueError, match="outside its bounds"):
+        RibCage.from_config(overrides={"cartilage_stiffness_scale": 10.0})
+    with pytest.raises(ValueError, match="unknown rib cage free parameter"):
+        RibCage.from_config(overrides={"rib_strength": 1.0})
+
+
+def test_kroell_hub_impacts(cage):
+    # Kroell et al. 1971/1974: 152 mm hub, ~23 kg at 4.9 and 6.7 m/s: peak forces of 3-6 kN
+    # at 50-80 mm of chest deflection; faster impacts give more force and deflection.
+    fast = cal.pendulum_impact(cage, 23.0, 6.7)
+    slow = cal.pendulum_impact(cage, 23.0, 4.9)
+    assert fast.status == "ok" and slow.status == "ok"
+    assert 3000.0 <= fast.peak_force_n <= 7000.0
+    assert 50.0 <= fast.peak_stroke_mm <= 95.0
+    assert slow.peak_force_n < fast.peak_force_n
+    assert slow.peak_stroke_mm < fast.peak_stroke_mm
+
+
+def test_lower_thorax_pendulum_force(cage):
+    # Haffner et al. 1996: 23.5 kg, 4.3 m/s, 150 mm face on the lower right (inboard) anterior
+    # thorax: peak force 2.29 +- 0.38 kN (deflection 59 +- 18 mm; see docs/ribcage.md).
+    result = cal.pendulum_impact(
+        cage, 23.5, 4.3, 0.150, centre_yz_m=(-0.07, -0.12), direction=np.array([-1.0, 0.0, 0.0])
+    )
+    assert 2290.0 - 2 * 380.0 <= result.peak_force_n <= 2290.0 + 2 * 380.0
+    assert 34.0 <= result.peak_stroke_mm <= 120.0
+
+
+def test_older_occupant_fractures_at_lower_deflection(cage):
+    # Kent et al. 2003: 50 % risk of any rib fracture at ~35 % chest deflection at age 30 and
+    # ~13 % at age 70. The strain-based risk keeps the direction of the age effect.
+    fit = risk.fit_weibull()
+    young = cal.deflection_at_risk(cage, 30.0, "belt", fit=fit)
+    old = cal.deflection_at_risk(cage, 70.0, "belt", fit=fit)
+    assert 20.0 <= young <= 50.0
+    assert 5.0 <= old < young
+
+
+def run_event(cage: RibCage, tension_n: float) -> tuple[dict, float, list]:
+    cage.reset()
+    state = BeltState()
+    forces = []
+    for k in range(600):
+        ramp = min(k / 300.0, 1.0)
+        force, _ = cage.step(
+            1.0e-4, [Belt(SHOULDER_BELT_M, tension_n * ramp, state=state), DRIVER_AIRBAG]
+        )
+        forces.append(force)
+    return cage.peak_rib_strains(), cage.chest_deflection_mm(), forces
+
+
+def test_dynamic_run_is_deterministic(cage):
+    first = run_event(cage, 3000.0)
+    second = run_event(cage, 3000.0)
+    assert first[0] == second[0]
+    assert first[1] == second[1]
+    np.testing.assert_array_equal(np.array(first[2]), np.array(second[2]))
+
+
+def test_reaction_on_thorax_settles_to_the_applied_load(cage):
+    cage.reset()
+    hold = [Belt(cal.DIAGONAL_BELT_PATH_M, 1000.0)]
+    for _ in range(600):  # 0.3 s: several visceral relaxation times
+        force, moment = cage.step(5.0e-4, hold)
+    applied = cage.last_load
+    np.testing.assert_allclose(force, applied.force_n, atol=0.02 * np.linalg.norm(applied.force_n))
+    np.testing.assert_allclose(
+        moment, applied.moment_nm, atol=0.02 * np.linalg.norm(applied.moment_nm) + 1e-3
+    )
+    assert force[0] < -1000.0  # the belt pushes the chest rearwards
+
+
+def test_frame_deceleration_swings_the_chest_wall_forward(cage):
+    # A thorax braked at 20 g in its own frame: the chest wall lags forward (negative deflection).
+    cage.reset()
+    for _ in range(400):
+        cage.step(1.0e-4, None, frame_acceleration_mps2=np.array([-200.0, 0.0, 0.0]))
+    assert cage.chest_deflection_mm(peak=False) < 0.0
+    inboard, outboard = sides(cage.rib_strains())
+    np.testing.assert_allclose(inboard, outboard, rtol=1e-6, atol=1e-12)
+
+
+def test_huge_belt_load_flags_instead_of_nan(cage):
+    peaks, deflection, forces = run_event(cage, 1.0e7)
+    assert cage.status.startswith("unstable")
+    assert np.all(np.isfinite(np.array(forces)))
+    assert all(np.isfinite(v) for v in peaks.values())
+    assert np.isfinite(deflection)
+    assert np.all(np.isfinite(cage.positions_m))
+
+
+def test_runaway_load_is_caught(cage):
+    # A load that feeds on the displacement (negative stiffness) makes any integrator diverge:
+    # the cage must stop with a status and keep its last finite state.
+    def runaway(geom, positions, velocities):
+        return 1.0e9 * (positions - geom.x0_m) + np.where(geom.fixed[:, None], 0.0, 1.0)
+
+    cage.reset()
+    for _ in range(200):
+        force, moment = cage.step(1.0e-4, runaway)
+    assert cage.status.startswith("unstable")
+    assert np.all(np.isfinite(force)) and np.all(np.isfinite(moment))
+    assert np.all(np.isfinite(cage.positions_m))
+    cage.reset()
+    assert cage.ok and cage.chest_deflection_mm() == 0.0
+
+
+def test_replay_of_a_recorded_buck_history_matches_the_static_response(cage):
+    # A constant sternal load recorded in the buck frame with the thorax shifted and rotated:
+    # the replay must undo the pose and settle on the static solution of the same load.
+    from scipy.spatial.transform import Rotation
+
+    from stochbuck.ribcage.loads import PointLoads
+    from stochbuck.ribcage.replay import SOURCES, replay_history
+
+    pose = Rotation.from_euler("zyx", [30.0, -25.0, 5.0], degrees=True)
+    origin = np.array([-0.2, 0.05, 0.45])
+    point = cage.mid_sternum_m + np.array([0.02, 0.0, 0.0])
+    force = np.array([-400.0, 60.0, 0.0])
+    t = np.arange(0.0, 0.4, 1.0e-3)
+    arrays = {"t_s": t, "position_m": np.tile(origin, (len(t), 1))}
+    arrays["quat_xyzw"] = np.tile(pose.as_quat(), (len(t), 1))
+    for source in SOURCES:
+        arrays[f"{source}_points_m"] = np.zeros((len(t), 1, 3))
+        arrays[f"{source}_forces_n"] = np.zeros((len(t), 1, 3))
+    arrays["airbag_points_m"][:] = origin + pose.apply(point)
+    arrays["airbag_forces_n"][:] = pose.apply(force)
+    replay = replay_history(cage, arrays, substeps=2)
+    static = cage.solve_static(PointLoads(point, force, 0.06))
+    assert replay.status == "ok"
+    assert replay.deflection_mm[-1] == pytest.approx(static.chest_deflection_mm, rel=0.03)
+    assert replay.chest_deflection_mm > 5.0

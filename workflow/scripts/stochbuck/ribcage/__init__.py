@@ -1,0 +1,341 @@
+"""Rib cage of the driver as a vectorised spring network in the thorax (spine) frame (issue 4).
+
+The buck keeps the thorax as one rigid pybullet segment; this model sits between the restraint
+loads and that segment. Each buck step:
+
+    cage = RibCage.from_config()                    # config/ribcage.yaml (+ free-parameter overrides)
+    cage.reset(); belt_state = BeltState()          # once per run
+    loads = [Belt(path_m, tension_n, state=belt_state), Airbag(centre_m, radius_m, pressure_pa),
+             PointLoads(points_m, forces_n)]        # rebuilt every step, thorax frame
+    force_n, moment_nm = cage.step(dt_s, loads)     # apply these to the rigid thorax
+    ...
+    cage.peak_rib_strains()     # {"rib_strain_in_1": ..., "rib_strain_out_12": ...} (m/m)
+    cage.chest_deflection_mm()  # peak mid-sternal compression along x relative to the spine
+    cage.status                 # "ok", or why the integration stopped
+
+Everything is in the thorax segment frame of stochbuck.buck.occupant (x forward, y left =
+outboard, z up along the torso line, origin at the thorax centre of mass); no pybullet here.
+`replay.replay_history` runs the cage on a recorded stochbuck.buck.thorax.ThoraxLoadHistory.
+The returned force and moment are what the cage passes to the spine: the applied loads minus
+the inertia of the cage nodes relative to the spine. Frame pseudo-forces (optional step
+arguments) deform the cage but are not part of the returned reaction, because the rigid thorax
+in the buck already carries the cage's mass.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import risk
+from .geometry import CageGeometry, build_geometry
+from .loads import (
+    Airbag,
+    ArmRest,
+    Belt,
+    BeltState,
+    Hub,
+    LoadResult,
+    PointLoads,
+    SidePlane,
+    moment_sum,
+    no_load,
+)
+from .network import Network, build_network
+from .params import CageParams, build_params, read_config
+from .strain import StrainOperator, build_strain_operator
+
+__all__ = [
+    "Airbag",
+    "ArmRest",
+    "Belt",
+    "BeltState",
+    "Hub",
+    "LoadResult",
+    "PointLoads",
+    "RibCage",
+    "SidePlane",
+    "StaticResult",
+]
+
+RIB_NAMES = tuple(risk.rib_columns())  # rib_strain_in_1 .. rib_strain_out_12
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    converged: bool
+    iterations: int
+    rib_strain: np.ndarray  # (24,) m/m
+    chest_deflection_mm: float
+    load: LoadResult
+
+
+class RibCage:
+    def __init__(self, params: CageParams):
+        self.params = params
+        self.geometry: CageGeometry = build_geometry(params)
+        self.network: Network = build_network(self.geometry, params)
+        self.strain_operator: StrainOperator = build_strain_operator(self.network, params)
+        geom = self.geometry
+        self._free_nodes = np.flatnonzero(~geom.fixed)
+        self._mass_nodes = self.network.mass_kg[::3]
+        # mid-sternum: linear interpolation between the two sternum nodes around its height
+        z = geom.x0_m[geom.sternum, 2]
+        below = int(np.searchsorted(-z, -geom.mid_sternum_z_m))
+        upper, lower = geom.sternum[below - 1], geom.sternum[below]
+        w = (z[below - 1] - geom.mid_sternum_z_m) / (z[below - 1] - z[below])
+        self._mid_sternum = (upper, lower, w)
+        self.reset()
+
+    @classmethod
+    def from_config(cls, cfg: str | dict | None = None, overrides: dict | None = None) -> RibCage:
+        """Build from config/ribcage.yaml (or a path / dict), with free-parameter overrides."""
+        return cls(build_params(read_config(cfg), overrides))
+
+    # --- state --------------------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Undeformed, at rest, peaks cleared, status ok."""
+        n_free = self.network.n_free
+        self._set_state(np.zeros(n_free), np.zeros(n_free))
+        self.t_s = 0.0
+        self.status = "ok"
+        self._peak_site = np.zeros(self.strain_operator.n_sites)
+        self._peak_deflection_m = 0.0
+        self._peak_resultant_m = 0.0
+        self.last_load: LoadResult = no_load(self.geometry.n_nodes)
+
+    def _set_state(self, u: np.ndarray, v: np.ndarray) -> None:
+        """Free-DOF displacement and velocity, mirrored into full (n, 3) node arrays."""
+        self._u, self._v = u, v
+        n = self.geometry.n_nodes
+        if not hasattr(self, "_disp"):
+            self._disp, self._vel = np.zeros((n, 3)), np.zeros((n, 3))
+        self._disp[self._free_nodes] = u.reshape(-1, 3)
+        self._vel[self._free_nodes] = v.reshape(-1, 3)
+        self._pos = self.geometry.x0_m + self._disp
+
+    @property
+    def displacement_m(self) -> np.ndarray:
+        """(n, 3) node displacements relative to the spine frame."""
+        return self._disp.copy()
+
+    @property
+    def positions_m(self) -> np.ndarray:
+        """(n, 3) node positions in the thorax frame (draw with `geometry.edges()`)."""
+        return self._pos.copy()
+
+    @property
+    def velocities_mps(self) -> np.ndarray:
+        return self._vel.copy()
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    # --- loads --------------------------------------------------------------------------------------
+
+    def evaluate_loads(self, loads) -> LoadResult:
+        """Sum of load descriptions at the current state.
+
+        Accepts None, a LoadResult, an (n, 3) array of node forces, an object with
+        `.apply(geom, positions, velocities)`, a callable with that signature, or an iterable of
+        these.
+        """
+        geom, x, v = self.geometry, self._pos.view(), self._vel.view()
+        x.flags.writeable = v.flags.writeable = False  # loads read the state, never change it
+        total = no_load(geom.n_nodes)
+        for item in _as_list(loads):
+            if isinstance(item, LoadResult):
+                part = item
+            elif isinstance(item, np.ndarray):
+                part = _array_load(item, x)
+            elif hasattr(item, "apply"):
+                part = item.apply(geom, x, v)
+            elif callable(item):
+                part = item(geom, x, v)
+                part = _array_load(part, x) if isinstance(part, np.ndarray) else part
+            else:
+                raise TypeError(f"not a rib cage load: {item!r}")
+            total = total + part
+        return total
+
+    # --- dynamics -----------------------------------------------------------------------------------
+
+    def step(
+        self,
+        dt_s: float,
+        loads=None,
+        frame_acceleration_mps2: np.ndarray | None = None,
+        frame_angular_velocity_rps: np.ndarray | None = None,
+        frame_angular_acceleration_rps2: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Advance by dt_s under `loads`; return (force_n, moment_nm) on the rigid thorax.
+
+        The optional frame motion (thorax-frame components of the spine's linear acceleration,
+        angular velocity and angular acceleration) adds the d'Alembert, centrifugal and Coriolis
+        loads of the moving frame to the nodes. After a failure (status not "ok") the cage stays
+        frozen and the applied loads pass straight to the thorax.
+        """
+        load = self.evaluate_loads(loads)
+        self.last_load = load
+        self.t_s += dt_s
+        if not self.ok:
+            return load.force_n, load.moment_nm
+        net = self.network
+        free = self._free_nodes
+        f = load.forces_n[free]
+        if frame_acceleration_mps2 is not None or frame_angular_velocity_rps is not None:
+            f = f + self._frame_loads(
+                frame_acceleration_mps2, frame_angular_velocity_rps, frame_angular_acceleration_rps2
+            )
+        f = f.reshape(-1)
+        rhs = net.mass_kg * self._v + dt_s * (f - net.stiffness @ self._u)
+        v_new = net.step_solver(dt_s).solve(rhs)
+        u_new = self._u + dt_s * v_new
+        reason = self._check(u_new, v_new)
+        if reason:
+            self.status = reason
+            return load.force_n, load.moment_nm
+        inertia = (self._mass_nodes[:, None] * (v_new - self._v).reshape(-1, 3)) / dt_s
+        self._set_state(u_new, v_new)
+        self._record()
+        x_free = self._pos[free]
+        force = load.force_n - inertia.sum(axis=0)
+        moment = load.moment_nm - moment_sum(x_free, inertia)
+        return force, moment
+
+    def _frame_loads(self, acc, omega, alpha) -> np.ndarray:
+        x = self._pos[self._free_nodes]
+        v = self._v.reshape(-1, 3)
+        a = np.zeros_like(x)
+        if acc is not None:
+            a = a + np.asarray(acc, float)
+        if alpha is not None:
+            a = a + np.cross(np.asarray(alpha, float), x)
+        if omega is not None:
+            w = np.asarray(omega, float)
+            a = a + np.cross(w, np.cross(w, x)) + 2.0 * np.cross(w, v)
+        return -self._mass_nodes[:, None] * a
+
+    def _check(self, u: np.ndarray, v: np.ndarray) -> str:
+        limit = self.params.max_displacement_m
+        # one cheap reduction per step: NaN or a component beyond the limit fails it
+        if np.abs(u).max(initial=0.0) < limit / np.sqrt(3.0) and np.isfinite(v.sum()):
+            return ""
+        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(v))):
+            return f"unstable: non-finite state at t = {self.t_s * 1e3:.1f} ms"
+        worst = float(np.max(np.linalg.norm(u.reshape(-1, 3), axis=1)))
+        if worst > limit:
+            return (
+                f"unstable: node displacement {worst * 1e3:.0f} mm > "
+                f"{limit * 1e3:.0f} mm at t = {self.t_s * 1e3:.1f} ms"
+            )
+        return ""
+
+    def _record(self) -> None:
+        np.maximum(self._peak_site, self.strain_operator.site_strain(self._u), out=self._peak_site)
+        dx, dres = self._mid_sternum_displacement()
+        self._peak_deflection_m = max(self._peak_deflection_m, -dx)
+        self._peak_resultant_m = max(self._peak_resultant_m, dres)
+
+    # --- static -------------------------------------------------------------------------------------
+
+    def solve_static(self, loads, max_iterations: int = 60, tol_m: float = 1e-7) -> StaticResult:
+        """Static equilibrium K u = f(u) under `loads` (Newton steps with the loads' diagonal
+        contact stiffness). Leaves the cage at rest in that state and records its peaks."""
+        net = self.network
+        free = self._free_nodes
+        self._set_state(self._u, np.zeros(net.n_free))
+        converged, it = False, 0
+        relax, last_norm = 1.0, np.inf
+        for it in range(1, max_iterations + 1):
+            load = self.evaluate_loads(loads)
+            residual = load.forces_n[free].reshape(-1) - net.stiffness @ self._u
+            norm = float(np.linalg.norm(residual))
+            if norm > last_norm:  # contact set flipping back and forth: take shorter steps
+                relax = max(0.5 * relax, 0.05)
+            last_norm = norm
+            stiff = load.stiffness_n_per_m
+            solver = net.static_solver(None if stiff is None else stiff[free].reshape(-1))
+            du = relax * solver.solve(residual)
+            self._set_state(self._u + du, self._v)
+            if np.max(np.abs(du)) < tol_m:
+                converged = True
+                break
+        self.last_load = self.evaluate_loads(loads)
+        if self._check(self._u, self._v):
+            self.status = self._check(self._u, self._v)
+        else:
+            self._record()
+        return StaticResult(
+            converged=converged,
+            iterations=it,
+            rib_strain=self.rib_strains(),
+            chest_deflection_mm=-self._mid_sternum_displacement()[0] * 1e3,
+            load=self.last_load,
+        )
+
+    # --- outputs ------------------------------------------------------------------------------------
+
+    def _mid_sternum_displacement(self) -> tuple[float, float]:
+        upper, lower, w = self._mid_sternum
+        vec = (1.0 - w) * self._disp[upper] + w * self._disp[lower]
+        return float(vec[0]), float(np.linalg.norm(vec))
+
+    def rib_strains(self) -> np.ndarray:
+        """Current strain per rib (24,), order in_1..in_12, out_1..out_12 (m/m)."""
+        return self.strain_operator.rib_strain(self._u)
+
+    def peak_rib_strain_array(self) -> np.ndarray:
+        """Peak strain per rib over the event (24,), same order."""
+        return np.maximum.reduceat(self._peak_site, self.strain_operator.rib_start)
+
+    def peak_rib_strains(self) -> dict[str, float]:
+        """Peaks for the peaks.parquet contract: rib_strain_in_1 .. rib_strain_out_12 (m/m)."""
+        return dict(zip(RIB_NAMES, (float(e) for e in self.peak_rib_strain_array())))
+
+    def peak_site_strain(self) -> np.ndarray:
+        """Peak strain at every strain site (see strain_operator.site_rib / site_arc_fraction)."""
+        return self._peak_site.copy()
+
+    def chest_deflection_mm(self, peak: bool = True) -> float:
+        """Mid-sternal compression along x relative to the spine (positive = inwards)."""
+        if peak:
+            return self._peak_deflection_m * 1e3
+        return -self._mid_sternum_displacement()[0] * 1e3
+
+    def chest_deflection_resultant_mm(self, peak: bool = True) -> float:
+        if peak:
+            return self._peak_resultant_m * 1e3
+        return self._mid_sternum_displacement()[1] * 1e3
+
+    @property
+    def mid_sternum_m(self) -> np.ndarray:
+        """Current position of the chest-deflection point."""
+        upper, lower, w = self._mid_sternum
+        return (1.0 - w) * self._pos[upper] + w * self._pos[lower]
+
+
+def _as_list(loads) -> list:
+    if loads is None:
+        return []
+    if isinstance(loads, (LoadResult, np.ndarray)) or hasattr(loads, "apply") or callable(loads):
+        return [loads]
+    if isinstance(loads, Iterable):
+        return list(loads)
+    raise TypeError(f"not a rib cage load: {loads!r}")
+
+
+def _array_load(forces: np.ndarray, positions: np.ndarray) -> LoadResult:
+    forces = np.asarray(forces, float)
+    if forces.shape != positions.shape:
+        raise ValueError(f"node forces need shape {positions.shape}, got {forces.shape}")
+    return LoadResult(
+        forces_n=forces,
+        force_n=forces.sum(axis=0),
+        moment_nm=moment_sum(positions, forces),
+        in_contact=bool(np.any(forces)),
+    )

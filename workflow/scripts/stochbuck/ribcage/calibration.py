@@ -1,0 +1,227 @@
+"""PMHS calibration checks of the rib cage: hub and belt stiffness, pendulum impacts, risk vs deflection.
+
+Each function runs one standard load case on a RibCage (which it resets) and returns plain
+numbers, so tests, docs/ribcage.md and the benchmark use the same definitions:
+
+  hub_indentation   quasi-static 152 mm hub on the mid-sternum along the sternal normal
+                    (Cavanaugh et al. 1988: 6-10 N/mm over 25 mm of hub stroke);
+  belt_loading      quasi-static diagonal belt from the outboard shoulder across the sternum to
+                    the inboard lower ribs, ends pulled posteriorly (table-top loading, Kent et al.
+                    2003/2004: diagonal belt about 3x stiffer than the hub);
+  pendulum_impact   rigid impactor of given mass and speed against a free-back thorax whose spine
+                    is a rigid mass (Kroell et al. 1971/1974 hub impacts; Haffner et al. 1996 lower
+                    thorax impacts);
+  deflection_at_risk  chest deflection (% of chest depth) at which P(NFR >= 1) reaches a level for
+                    an age, scaling a static load case (Kent et al. 2003: 50 % at ~35 % for age 30,
+                    ~13 % for age 70).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+from .. import risk
+from . import RibCage
+from .loads import Belt, Hub
+
+MAX_DEFLECTION_FRACTION = 0.6  # beyond 60 % of chest depth the risk search gives up
+HUB_DIAMETER_M = 0.152  # Kroell / Cavanaugh hub (6 in)
+LOBDELL_BODY_MASS_KG = 27.2  # Lobdell et al. 1973: effective mass behind the chest wall
+# Table-top diagonal belt (chosen, thorax frame): from the upper outboard chest across the sternum
+# to the inboard costal margin; the ends leave the chest at its anterolateral edges and are pulled
+# posteriorly (towards the table), so the belt wraps the chest and carries no shoulder load.
+DIAGONAL_BELT_PATH_M = np.array(
+    [
+        [-1.00, 0.17, 0.11],
+        [0.05, 0.12, 0.07],
+        [0.12, 0.00, -0.04],
+        [0.10, -0.10, -0.14],
+        [-1.00, -0.15, -0.20],
+    ]
+)
+
+
+def sternal_normal(cage: RibCage) -> np.ndarray:
+    """Outward unit normal of the sternum in the sagittal plane at the mid-sternum."""
+    xs = cage.geometry.x0_m[cage.geometry.sternum]
+    tangent = xs[-1] - xs[0]
+    normal = np.array([-tangent[2], 0.0, tangent[0]])
+    return normal / np.linalg.norm(normal)
+
+
+def first_contact(cage: RibCage, axis_point: np.ndarray, direction: np.ndarray, diameter_m: float):
+    """Face centre at which a flat disc travelling along `direction` first touches the skin."""
+    geom = cage.geometry
+    rel = geom.skin0_m - axis_point
+    along = rel @ direction
+    radial = np.linalg.norm(rel - np.outer(along, direction), axis=1)
+    under = (radial <= 0.5 * diameter_m) & (geom.normal @ direction < 0.0)
+    if not np.any(under):
+        raise ValueError("the impactor axis misses the chest")
+    return axis_point + along[under].min() * direction
+
+
+@dataclass(frozen=True)
+class StaticCase:
+    force_n: float  # applied load along the loading direction (belt: total posterior pull)
+    stroke_mm: float  # hub travel from first contact (hub only; NaN for the belt)
+    deflection_mm: float  # mid-sternal skeletal deflection along x relative to the spine
+    rib_strain: np.ndarray  # (24,)
+    converged: bool
+
+    @property
+    def stiffness_n_per_mm(self) -> float:
+        """Force over chest deflection (the same measure for every load case)."""
+        return self.force_n / self.deflection_mm
+
+    @property
+    def stroke_stiffness_n_per_mm(self) -> float:
+        """Hub force over hub stroke (Cavanaugh's quasi-static measure, flesh included)."""
+        return self.force_n / self.stroke_mm
+
+
+def hub_indentation(
+    cage: RibCage,
+    stroke_m: float = 0.025,
+    diameter_m: float = HUB_DIAMETER_M,
+    centre_yz_m: tuple[float, float] | None = None,
+    direction: np.ndarray | None = None,
+) -> StaticCase:
+    """Quasi-static rigid hub pushed `stroke_m` past first skin contact."""
+    cage.reset()
+    d = -sternal_normal(cage) if direction is None else np.asarray(direction, float)
+    d = d / np.linalg.norm(d)
+    if centre_yz_m is None:
+        centre = cage.mid_sternum_m
+    else:
+        centre = np.array([0.0, *centre_yz_m])
+    c0 = first_contact(cage, centre, d, diameter_m)
+    result = cage.solve_static(Hub(c0 + stroke_m * d, d, diameter_m))
+    return StaticCase(
+        force_n=float(result.load.force_n @ d),
+        stroke_mm=stroke_m * 1e3,
+        deflection_mm=result.chest_deflection_mm,
+        rib_strain=result.rib_strain,
+        converged=result.converged,
+    )
+
+
+def belt_loading(
+    cage: RibCage, tension_n: float, path_m: np.ndarray = DIAGONAL_BELT_PATH_M
+) -> StaticCase:
+    """Quasi-static belt of tension T; force = its posterior pull on the body (cage + shoulder)."""
+    cage.reset()
+    result = cage.solve_static(Belt(path_m, tension_n))
+    return StaticCase(
+        force_n=float(-result.load.force_n[0]),
+        stroke_mm=float("nan"),
+        deflection_mm=result.chest_deflection_mm,
+        rib_strain=result.rib_strain,
+        converged=result.converged,
+    )
+
+
+@dataclass(frozen=True)
+class ImpactResult:
+    t_s: np.ndarray
+    force_n: np.ndarray  # impactor contact force
+    stroke_mm: np.ndarray  # impactor travel relative to the spine since first contact
+    deflection_mm: np.ndarray  # mid-sternal skeletal deflection along x
+    peak_rib_strain: np.ndarray  # (24,)
+    status: str
+
+    @property
+    def peak_force_n(self) -> float:
+        return float(self.force_n.max())
+
+    @property
+    def peak_stroke_mm(self) -> float:
+        return float(self.stroke_mm.max())
+
+
+def pendulum_impact(
+    cage: RibCage,
+    mass_kg: float,
+    speed_mps: float,
+    diameter_m: float = HUB_DIAMETER_M,
+    centre_yz_m: tuple[float, float] | None = None,
+    direction: np.ndarray | None = None,
+    body_mass_kg: float = LOBDELL_BODY_MASS_KG,
+    duration_s: float = 0.08,
+    dt_s: float = 1.0e-4,
+) -> ImpactResult:
+    """Rigid flat impactor against the chest; the spine is a free rigid mass (translation only).
+
+    The cage runs in the spine frame, which accelerates with the reaction the cage passes on;
+    the body mass includes the cage's own mass, as the buck's thorax does.
+    """
+    cage.reset()
+    d = -sternal_normal(cage) if direction is None else np.asarray(direction, float)
+    d = d / np.linalg.norm(d)
+    centre = cage.mid_sternum_m if centre_yz_m is None else np.array([0.0, *centre_yz_m])
+    c0 = first_contact(cage, centre, d, diameter_m)
+    s_rel, v_imp, v_body, a_body = 0.0, speed_mps, 0.0, 0.0
+    n = int(round(duration_s / dt_s))
+    t, force, stroke, defl = (np.zeros(n) for _ in range(4))
+    for k in range(n):
+        reaction, _ = cage.step(dt_s, Hub(c0 + s_rel * d, d, diameter_m), a_body * d)
+        f = float(cage.last_load.force_n @ d)
+        v_imp -= f / mass_kg * dt_s
+        a_body = float(reaction @ d) / body_mass_kg
+        v_body += a_body * dt_s
+        s_rel += (v_imp - v_body) * dt_s
+        t[k], force[k], stroke[k] = (k + 1) * dt_s, f, s_rel * 1e3
+        defl[k] = cage.chest_deflection_mm(peak=False)
+        if s_rel < -0.005 or not cage.ok:  # impactor has left the chest
+            t, force, stroke, defl = t[: k + 1], force[: k + 1], stroke[: k + 1], defl[: k + 1]
+            break
+    return ImpactResult(t, force, stroke, defl, cage.peak_rib_strain_array(), cage.status)
+
+
+def any_fracture_probability(
+    rib_strain: np.ndarray, age_years: float, fit: risk.WeibullFit
+) -> float:
+    """P(NFR >= 1) for the 24 rib strains at an age (Poisson-binomial of independent ribs)."""
+    p = risk.rib_fracture_probability(np.asarray(rib_strain), age_years, fit)
+    return float(1.0 - risk.poisson_binomial_pmf(p)[0])
+
+
+def deflection_at_risk(
+    cage: RibCage,
+    age_years: float,
+    case: str = "belt",
+    probability: float = 0.5,
+    fit: risk.WeibullFit | None = None,
+) -> float:
+    """Chest deflection (% of chest depth) at which P(NFR >= 1) = `probability`.
+
+    case "belt": the diagonal belt; "hub": the 152 mm hub. The load is found by root search on
+    static solutions, so contact and wrapping nonlinearities are kept.
+    """
+    fit = risk.fit_weibull() if fit is None else fit
+    depth_mm = cage.geometry.chest_depth_m * 1e3
+
+    def solve(level: float) -> StaticCase:
+        if case == "belt":
+            return belt_loading(cage, level)
+        if case == "hub":
+            return hub_indentation(cage, level)
+        raise ValueError(f"unknown load case {case!r}; expected 'belt' or 'hub'")
+
+    def excess(level: float) -> float:
+        return any_fracture_probability(solve(level).rib_strain, age_years, fit) - probability
+
+    # bracket: double the load until the risk is reached (or the chest is crushed flat)
+    lo = 100.0 if case == "belt" else 0.002
+    if excess(lo) > 0.0:
+        return float("nan")
+    hi = 2.0 * lo
+    while excess(hi) < 0.0:
+        if solve(hi).deflection_mm > MAX_DEFLECTION_FRACTION * depth_mm:
+            return float("nan")
+        lo, hi = hi, 2.0 * hi
+    level = optimize.brentq(excess, lo, hi, xtol=1e-3 * lo)
+    return solve(level).deflection_mm / depth_mm * 100.0

@@ -1,0 +1,541 @@
+"""Restraint and contact loads on the rib cage nodes, described in the thorax frame.
+
+Every load is a small frozen dataclass with `apply(geom, positions_m, velocities_mps) ->
+LoadResult`, so the buck can rebuild the description each step (new belt path and tension, bag
+pressure, door position) and hand a list to `RibCage.step`. Loads act on the skin points (each
+node offset outward by the soft-tissue thickness). A LoadResult carries the node forces, the part
+of the load that misses the cage and goes straight to the rigid thorax (`direct_*`, e.g. a belt
+bearing on the shoulder), and the applied resultant force and moment about the thorax origin.
+
+  Belt        the webbing as a taut string of tension T along its route (a polyline from the
+              D-ring side to the hip side, given by the buck) over the flesh of the nodes within
+              half a belt width of it: the string's height follows from T x curvature = flesh
+              pressure, the flesh reaction goes to the nodes under it (see belt_loads).
+  Airbag      a sphere of gauge pressure p: nodes whose skin lies inside it and faces it get
+              p x tributary area along their inward normal.
+  SidePlane   door trim (a plane with optional extent), and
+  ArmRest     a cylinder: penalty contact per unit area, in series with the flesh layer, with a
+              dashpot on the skin's closing speed (surface at rest in the thorax frame).
+  Hub         a rigid flat disc (pendulum / hub impactor) moving along its axis: flesh-layer
+              penalty on the nodes under the disc.
+  PointLoads  given forces at given points (e.g. a contact resultant and its centre of
+              pressure from the buck), spread over the nodes within a radius.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg.lapack import dgtsv as gtsv
+
+from .geometry import CageGeometry
+
+BELT_WIDTH_M = 0.048  # standard webbing
+BELT_SAMPLE_M = 0.010  # resolution of the lifted belt profile along its path
+AIRBAG_EDGE_M = 0.02  # pressure fades in over the outer 20 mm of the bag's sphere
+STRING_TOL_M = 1.0e-5  # webbing height convergence (0.01 mm)
+FLESH_BOTTOM_FRACTION = 0.6  # flesh stiffens tenfold beyond 60 % compression (bottoming out)
+FLESH_BOTTOM_FACTOR = 10.0
+
+
+@dataclass
+class LoadResult:
+    forces_n: np.ndarray  # (n, 3) node forces, thorax frame
+    direct_force_n: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    direct_moment_nm: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    force_n: np.ndarray = field(default_factory=lambda: np.zeros(3))  # applied resultant
+    moment_nm: np.ndarray = field(default_factory=lambda: np.zeros(3))  # about the origin
+    # Diagonal load stiffness per node and axis (N/m), for the static solver's Newton steps.
+    stiffness_n_per_m: np.ndarray | None = None
+    in_contact: bool = False
+
+    def __add__(self, other: LoadResult) -> LoadResult:
+        stiff = [s for s in (self.stiffness_n_per_m, other.stiffness_n_per_m) if s is not None]
+        return LoadResult(
+            self.forces_n + other.forces_n,
+            self.direct_force_n + other.direct_force_n,
+            self.direct_moment_nm + other.direct_moment_nm,
+            self.force_n + other.force_n,
+            self.moment_nm + other.moment_nm,
+            sum(stiff) if stiff else None,
+            self.in_contact or other.in_contact,
+        )
+
+
+def no_load(n_nodes: int) -> LoadResult:
+    return LoadResult(np.zeros((n_nodes, 3)))
+
+
+def moment_sum(points: np.ndarray, forces: np.ndarray) -> np.ndarray:
+    """sum_i points_i x forces_i (as dot products: much cheaper than np.cross on small arrays)."""
+    x, y, z = points.T
+    fx, fy, fz = forces.T
+    return np.array([y @ fz - z @ fy, z @ fx - x @ fz, x @ fy - y @ fx])
+
+
+def _finish(forces, positions, direct_force=None, direct_moment=None, stiffness=None) -> LoadResult:
+    direct_force = np.zeros(3) if direct_force is None else direct_force
+    direct_moment = np.zeros(3) if direct_moment is None else direct_moment
+    return LoadResult(
+        forces_n=forces,
+        direct_force_n=direct_force,
+        direct_moment_nm=direct_moment,
+        force_n=forces.sum(axis=0) + direct_force,
+        moment_nm=moment_sum(positions, forces) + direct_moment,
+        stiffness_n_per_m=stiffness,
+        in_contact=bool(forces.any() or direct_force.any()),
+    )
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, norm, out=np.zeros_like(v), where=norm > 0.0)
+
+
+def flesh_pressure(geom: CageGeometry, nodes: np.ndarray, penetration_m: np.ndarray):
+    """Pressure (Pa) and tangent stiffness (N/m^3) of the flesh over `nodes` compressed by
+    `penetration_m`: E / thickness, stiffening tenfold beyond 60 % compression."""
+    thickness = geom.soft_tissue_m[nodes]
+    k = geom.flesh_modulus_pa / thickness
+    knee = FLESH_BOTTOM_FRACTION * thickness
+    pen = np.maximum(penetration_m, 0.0)
+    pressure = k * np.minimum(pen, knee) + FLESH_BOTTOM_FACTOR * k * np.maximum(pen - knee, 0.0)
+    return pressure, k * np.where(pen > knee, FLESH_BOTTOM_FACTOR, 1.0)
+
+
+def _penalty(geom, nodes, penetration, surface_n_per_m3):
+    """Contact pressure and its tangent: the surface (per unit area) in series with the flesh."""
+    flesh, k_flesh = flesh_pressure(geom, nodes, penetration)
+    if np.isinf(surface_n_per_m3):
+        return flesh, k_flesh
+    # series springs, using the flesh's secant stiffness at this compression
+    secant = np.divide(flesh, penetration, out=k_flesh.copy(), where=penetration > 0.0)
+    k_eff = 1.0 / (1.0 / surface_n_per_m3 + 1.0 / secant)
+    return k_eff * np.maximum(penetration, 0.0), 1.0 / (1.0 / surface_n_per_m3 + 1.0 / k_flesh)
+
+
+def _contact_result(geom, positions, velocities, active, penetration, direction, surface, damping):
+    """Node forces p A along `direction` (unit, per node) for the active nodes."""
+    if not active.any():
+        return no_load(len(positions))
+    idx = np.flatnonzero(active)
+    pen = penetration[idx]
+    d = direction[idx]
+    area = geom.area_m2[idx]
+    pressure, k_tan = _penalty(geom, idx, pen, surface)
+    # dashpot only while compressing, and never pulling the skin back out
+    closing = -np.sum(velocities[idx] * d, axis=1)
+    pressure = np.maximum(pressure + damping * np.maximum(closing, 0.0), 0.0)
+    forces = np.zeros_like(positions)
+    stiffness = np.zeros_like(positions)
+    forces[idx] = (pressure * area)[:, None] * d
+    stiffness[idx] = (k_tan * area)[:, None] * d**2
+    return _finish(forces, positions, stiffness=stiffness)
+
+
+@dataclass(frozen=True)
+class Belt:
+    """Shoulder belt: path (k, 3) from the D-ring side to the hip side, tension (N).
+
+    Pass the same `state` (a BeltState) every step to warm-start the webbing solution and reuse
+    the route while the path moves less than a millimetre; results do not depend on it.
+    """
+
+    path_m: np.ndarray
+    tension_n: float
+    width_m: float = BELT_WIDTH_M
+    state: BeltState | None = None
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return belt_loads(geom, positions, self.path_m, self.tension_n, self.width_m, self.state)
+
+
+@dataclass(frozen=True)
+class Airbag:
+    centre_m: np.ndarray
+    radius_m: float
+    pressure_pa: float  # gauge
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return airbag_loads(geom, positions, self.centre_m, self.radius_m, self.pressure_pa)
+
+
+@dataclass(frozen=True)
+class SidePlane:
+    """Door trim: plane through `point_m` with unit `normal` pointing towards the occupant."""
+
+    point_m: np.ndarray
+    normal: np.ndarray
+    stiffness_n_per_m3: float  # surface stiffness per unit area (inf = rigid)
+    damping_ns_per_m3: float = 0.0
+    x_range_m: tuple[float, float] = (-np.inf, np.inf)
+    z_range_m: tuple[float, float] = (-np.inf, np.inf)
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return plane_contact(geom, positions, _vel(velocities, positions), self)
+
+
+@dataclass(frozen=True)
+class ArmRest:
+    """Cylinder of `radius_m` about the axis through `axis_point_m` along `axis`."""
+
+    axis_point_m: np.ndarray
+    axis: np.ndarray
+    radius_m: float
+    stiffness_n_per_m3: float
+    damping_ns_per_m3: float = 0.0
+    half_length_m: float = np.inf
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return cylinder_contact(geom, positions, _vel(velocities, positions), self)
+
+
+@dataclass(frozen=True)
+class Hub:
+    """Rigid flat impactor face: centre, unit direction of travel (into the body), diameter."""
+
+    face_centre_m: np.ndarray
+    direction: np.ndarray
+    diameter_m: float
+    damping_ns_per_m3: float = 0.0
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return hub_loads(geom, positions, _vel(velocities, positions), self)
+
+
+@dataclass(frozen=True)
+class PointLoads:
+    """Forces (k, 3) at points (k, 3), each spread over the nodes within `radius_m`."""
+
+    points_m: np.ndarray
+    forces_n: np.ndarray
+    radius_m: float = 0.05
+
+    def apply(self, geom, positions, velocities=None) -> LoadResult:
+        return point_loads(geom, positions, self.points_m, self.forces_n, self.radius_m)
+
+
+def _vel(velocities, positions):
+    return np.zeros_like(positions) if velocities is None else velocities
+
+
+# --- belt -------------------------------------------------------------------------------------------
+
+
+def _project_on_polyline(q: np.ndarray, poly: np.ndarray):
+    """Arc-length position and distance of points q (n, 2) on the polyline poly (k, 2)."""
+    a, ab = poly[:-1], np.diff(poly, axis=0)
+    seg_len2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18)
+    s0 = np.concatenate([[0.0], np.cumsum(np.sqrt(seg_len2))])[:-1]
+    rel = q[:, None, :] - a[None]
+    t = np.clip(np.einsum("nkj,kj->nk", rel, ab) / seg_len2, 0.0, 1.0)
+    off = rel - t[..., None] * ab[None]
+    dist2 = np.einsum("nkj,nkj->nk", off, off)
+    best = dist2.argmin(axis=1)
+    rows = np.arange(len(q))
+    return s0[best] + t[rows, best] * np.sqrt(seg_len2[best]), np.sqrt(dist2[rows, best])
+
+
+@dataclass
+class BeltState:
+    """Warm start of a belt between steps: its route over the rest shape and webbing heights."""
+
+    path_m: np.ndarray | None = None
+    route: _BeltRoute | None = None
+    x_m: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class _BeltRoute:
+    """What depends only on the path and the rest shape: stretches, nodes under them, supports."""
+
+    s_pts: np.ndarray  # stretch centres along the projected path, plus both ends
+    path_s: np.ndarray  # arc length of the path points
+    nodes: np.ndarray  # nodes under the webbing, sorted by stretch
+    node_bin: np.ndarray  # their stretch
+    bins: np.ndarray  # the stretches that have nodes, and where each starts in `nodes`
+    bin_start: np.ndarray
+    share: np.ndarray  # their share of the stretch's load (by tributary area)
+    k_bin: np.ndarray  # flesh foundation stiffness per stretch (N/m)
+    on_cage: np.ndarray
+    fixed: np.ndarray  # ends and supports off the cage
+    x_fixed: np.ndarray
+
+
+ROUTE_REUSE_M = 1.0e-3  # a path that moved less than this keeps its route
+
+
+def _belt_route(geom, path: np.ndarray, width_m: float) -> _BeltRoute:
+    yz = path[:, 1:]
+    s_path = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(yz, axis=0), axis=1))])
+    total = s_path[-1]
+    n_bins = max(int(np.ceil(total / BELT_SAMPLE_M)), 1)
+    ds = total / n_bins
+    s_pts = np.concatenate([[0.0], (np.arange(n_bins) + 0.5) * ds, [total]])
+    m = n_bins + 2
+    # Which nodes lie under the webbing is decided on the rest shape (small-displacement model),
+    # so the contact set cannot flip as the chest deflects; their current skin sets the heights.
+    front = geom.front_nodes
+    rest_yz = geom.skin0_m[front, 1:]
+    s_node, d_node = _project_on_polyline(rest_yz, yz)
+    sel = (d_node <= 0.5 * width_m) & (s_node > 0.0) & (s_node < total)
+    node_bin = np.minimum((s_node[sel] / ds).astype(int), n_bins - 1) + 1
+    order = np.argsort(node_bin, kind="stable")
+    nodes, node_bin = front[sel][order], node_bin[order]
+    bins, bin_start = np.unique(node_bin, return_index=True)
+    area = geom.area_m2[nodes]
+    share = area / np.bincount(node_bin, weights=area, minlength=m)[node_bin]
+    thickness = np.full(m, np.inf)
+    np.minimum.at(thickness, node_bin, geom.soft_tissue_m[nodes])
+    on_cage = np.isfinite(thickness)
+    k_bin = np.zeros(m)
+    k_bin[on_cage] = geom.flesh_modulus_pa / thickness[on_cage] * width_m * ds
+    fixed = np.zeros(m, bool)
+    fixed[[0, -1]] = True
+    x_fixed = np.zeros(m)
+    x_fixed[0], x_fixed[-1] = path[0, 0], path[-1, 0]
+    inner = path[1:-1]
+    if len(inner):
+        gap = np.linalg.norm(rest_yz[None] - inner[:, None, 1:], axis=2).min(axis=1)
+        off = gap > width_m  # a route point this far from the front of the chest is off the cage
+        support = np.minimum((s_path[1:-1][off] / ds).astype(int), n_bins - 1) + 1
+        fixed[support] = True
+        x_fixed[support] = inner[off, 0]
+    return _BeltRoute(
+        s_pts, s_path, nodes, node_bin, bins, bin_start, share, k_bin, on_cage, fixed, x_fixed
+    )
+
+
+def belt_loads(
+    geom, positions, path_m, tension_n, width_m=BELT_WIDTH_M, state: BeltState | None = None
+) -> LoadResult:
+    """Wrapping load of a shoulder belt of tension T lying over the chest along `path_m`.
+
+    path_m[0] and path_m[-1] are where the webbing leaves the chest region (D-ring side, hip or
+    buckle side) and stay fixed; the interior points give the route in the frontal (y, z)
+    projection. Along the route the webbing is a taut string of tension T over an elastic
+    foundation, the flesh under it (E / thickness per unit area, `width_m` wide, under each
+    10 mm stretch the skin of its highest node): T x'' = flesh pressure x width. Solved for
+    the webbing's height x with an active contact set, this spreads the wrapping pressure
+    (T x curvature) smoothly along the chest instead of onto the single most prominent node.
+    An interior route point farther than a belt width from the front of the chest holds the
+    webbing at its own x. Its reaction T (u_prev + u_next) goes straight to the thorax, except
+    on the clavicle (a support above the jugular notch, between the sternoclavicular joint and
+    the acromion): the clavicle is a simply supported strut, so its medial end takes the
+    lever-rule share, spread over the manubrium and, through the costoclavicular ligament, the
+    first costal cartilage of that side; the shoulder takes the rest.
+    """
+    path = np.asarray(path_m, dtype=float)
+    n = len(positions)
+    if tension_n <= 0.0 or len(path) < 2:
+        return no_load(n)
+    reuse = (
+        state is not None
+        and state.path_m is not None
+        and state.path_m.shape == path.shape
+        and np.abs(state.path_m - path).max() < ROUTE_REUSE_M
+    )
+    route = state.route if reuse else _belt_route(geom, path, width_m)
+    if state is not None and not reuse:
+        state.path_m, state.route, state.x_m = path.copy(), route, None
+    m = len(route.s_pts)
+    nodes, node_bin = route.nodes, route.node_bin
+    skin_x = positions[nodes, 0] + geom.soft_tissue_m[nodes] * geom.normal[nodes, 0]
+    ground = np.full(m, -np.inf)
+    if len(nodes):
+        ground[route.bins] = np.maximum.reduceat(skin_x, route.bin_start)
+    guess = state.x_m if state is not None else None
+    x, contact = _string_on_foundation(
+        route.s_pts, ground, route.k_bin, route.fixed, route.x_fixed, tension_n, guess
+    )
+    if state is not None:
+        state.x_m = x
+
+    push = np.zeros(m)  # flesh reaction per stretch (N)
+    push[contact] = route.k_bin[contact] * (ground[contact] - x[contact])
+    forces = np.zeros((n, 3))
+    stiffness = np.zeros((n, 3))
+    forces[nodes, 0] = -push[node_bin] * route.share
+    stiffness[nodes, 0] = np.where(contact[node_bin], route.k_bin[node_bin] * route.share, 0.0)
+    direct_f, direct_m = np.zeros(3), np.zeros(3)
+    for b in np.flatnonzero(route.fixed[1:-1]) + 1:
+        s3 = route.s_pts[b - 1 : b + 2]
+        pts = np.column_stack(
+            [x[b - 1 : b + 2]] + [np.interp(s3, route.path_s, path[:, d]) for d in (1, 2)]
+        )
+        f = tension_n * (_unit(pts[0] - pts[1]) + _unit(pts[2] - pts[1]))
+        sternal = _clavicle_share(geom, pts[1])
+        if sternal > 0.0:
+            medial = geom.clavicle_nodes(pts[1, 1] > 0.0)
+            forces[medial] += sternal * f / len(medial)
+        direct_f += (1.0 - sternal) * f
+        direct_m += moment_sum(pts[1:2], (1.0 - sternal) * f[None])
+    return _finish(forces, positions, direct_f, direct_m, stiffness)
+
+
+def _clavicle_share(geom, point: np.ndarray) -> float:
+    """Share of a shoulder support's load that the clavicle passes to the manubrium."""
+    notch = geom.x0_m[geom.sternum[0]]
+    inner, outer = geom.clavicle_y_m
+    lateral = abs(point[1])
+    if point[2] < notch[2] or not inner <= lateral <= outer:
+        return 0.0
+    return (outer - lateral) / (outer - inner)
+
+
+def _string_on_foundation(s, ground, k, fixed, x_fixed, tension, guess=None, max_iter: int = 30):
+    """Height x of a taut string (tension T) over one-sided springs k to `ground`.
+
+    Equilibrium of stretch i along x: T (x[i-1] - x[i]) / L[i-1] + T (x[i+1] - x[i]) / L[i]
+    + c[i] k[i] (ground[i] - x[i]) = 0, with L the 3-D length of each piece (so a steep free span
+    to a far anchor pulls with at most T) and c = 1 where the string touches (x < ground).
+    Fixed-point iteration on L and the contact set, starting from `guess` (the last step's
+    solution) or from the chord between supports.
+    """
+    h = np.diff(s)
+    free = ~fixed
+    has_ground = np.isfinite(ground)
+    g = np.where(has_ground, ground, 0.0)
+    kg = k * g
+    if guess is not None and len(guess) == len(s):
+        x = guess
+    else:
+        idx = np.flatnonzero(fixed)
+        x = np.interp(s, s[idx], x_fixed[idx])
+        x = np.where(has_ground & free, np.maximum(x, g), x)
+    contact = has_ground & free & (x <= g)
+    free_lo, free_up = free[1:], free[:-1]
+    base = fixed.astype(float)
+    rhs_fixed = np.where(fixed, x_fixed, 0.0)
+    for _ in range(max_iter):
+        coupling = tension / np.sqrt(h * h + np.diff(x) ** 2)
+        diag = base + np.where(contact, k, 0.0)
+        diag[1:] += free_lo * coupling
+        diag[:-1] += free_up * coupling
+        rhs = rhs_fixed + contact * kg
+        x_new = gtsv(-(free_lo * coupling), diag, -(free_up * coupling), rhs)[3]
+        new_contact = has_ground & free & (x_new < g)
+        done = np.abs(x_new - x).max() < STRING_TOL_M and np.array_equal(new_contact, contact)
+        x, contact = x_new, new_contact
+        if done:
+            break
+    return x, contact
+
+
+# --- pressure and penalty contacts ------------------------------------------------------------------
+
+
+def airbag_loads(
+    geom, positions, centre_m, radius_m, pressure_pa, edge_m=AIRBAG_EDGE_M
+) -> LoadResult:
+    """Gauge pressure on the skin inside the bag's sphere, along each node's inward normal.
+
+    The pressure fades in over the outer `edge_m` of the sphere (the bag's fabric rounds off
+    towards the contact edge), so the load changes continuously as the chest moves in or out.
+    """
+    n = len(positions)
+    if pressure_pa <= 0.0:
+        return no_load(n)
+    centre = np.asarray(centre_m, float)
+    # only skin facing the bag's centre can touch it
+    facing = np.flatnonzero(np.einsum("ij,ij->i", geom.normal, centre - positions) > 0.0)
+    skin = positions[facing] + geom.soft_tissue_m[facing, None] * geom.normal[facing]
+    depth = radius_m - np.linalg.norm(centre - skin, axis=1)
+    touch = depth > 0.0
+    if not touch.any():
+        return no_load(n)
+    inside = facing[touch]
+    weight = np.minimum(depth[touch] / edge_m, 1.0)
+    forces = np.zeros((n, 3))
+    forces[inside] = -(pressure_pa * weight * geom.area_m2[inside])[:, None] * geom.normal[inside]
+    # in the edge band the load falls as the skin recedes: a spring p A / edge along the normal
+    k_edge = np.where(depth[touch] < edge_m, pressure_pa * geom.area_m2[inside] / edge_m, 0.0)
+    stiffness = np.zeros((n, 3))
+    stiffness[inside] = k_edge[:, None] * geom.normal[inside] ** 2
+    return _finish(forces, positions, stiffness=stiffness)
+
+
+def plane_contact(geom, positions, velocities, plane: SidePlane) -> LoadResult:
+    nrm = _unit(np.asarray(plane.normal, float))
+    facing = np.flatnonzero(geom.normal @ nrm < 0.0)  # skin that faces the plane
+    skin = positions[facing] + geom.soft_tissue_m[facing, None] * geom.normal[facing]
+    pen = -((skin - np.asarray(plane.point_m, float)) @ nrm)
+    inside = (
+        (pen > 0.0)
+        & (skin[:, 0] >= plane.x_range_m[0])
+        & (skin[:, 0] <= plane.x_range_m[1])
+        & (skin[:, 2] >= plane.z_range_m[0])
+        & (skin[:, 2] <= plane.z_range_m[1])
+    )
+    if not inside.any():
+        return no_load(len(positions))
+    active = np.zeros(len(positions), bool)
+    active[facing[inside]] = True
+    penetration = np.zeros(len(positions))
+    penetration[facing] = pen
+    direction = np.broadcast_to(nrm, positions.shape)
+    return _contact_result(
+        geom,
+        positions,
+        velocities,
+        active,
+        penetration,
+        direction,
+        plane.stiffness_n_per_m3,
+        plane.damping_ns_per_m3,
+    )
+
+
+def cylinder_contact(geom, positions, velocities, arm: ArmRest) -> LoadResult:
+    skin = geom.skin_points(positions)
+    axis = _unit(np.asarray(arm.axis, float))
+    rel = skin - np.asarray(arm.axis_point_m, float)
+    along = rel @ axis
+    radial = rel - along[:, None] * axis
+    dist = np.linalg.norm(radial, axis=1)
+    out = _unit(radial)  # from the axis towards the skin: the push direction
+    pen = arm.radius_m - dist
+    active = (
+        (pen > 0.0)
+        & (np.abs(along) <= arm.half_length_m)
+        & (np.sum(geom.normal * out, axis=1) < 0.0)
+    )
+    return _contact_result(
+        geom, positions, velocities, active, pen, out, arm.stiffness_n_per_m3, arm.damping_ns_per_m3
+    )
+
+
+def hub_loads(geom, positions, velocities, hub: Hub) -> LoadResult:
+    skin = geom.skin_points(positions)
+    d = _unit(np.asarray(hub.direction, float))
+    rel = skin - np.asarray(hub.face_centre_m, float)
+    pen = -(rel @ d)  # skin behind the advancing face
+    radial = np.linalg.norm(rel - np.outer(rel @ d, d), axis=1)
+    active = (pen > 0.0) & (radial <= 0.5 * hub.diameter_m) & (geom.normal @ d < 0.0)
+    direction = np.tile(d, (len(skin), 1))
+    return _contact_result(
+        geom, positions, velocities, active, pen, direction, np.inf, hub.damping_ns_per_m3
+    )
+
+
+def point_loads(geom, positions, points_m, forces_n, radius_m=0.05) -> LoadResult:
+    """Each force spread over the skin within `radius_m` of its point that it pushes into."""
+    points = np.atleast_2d(np.asarray(points_m, float))
+    loads = np.atleast_2d(np.asarray(forces_n, float))
+    n = len(positions)
+    skin = geom.skin_points(positions)
+    forces = np.zeros((n, 3))
+    direct_f, direct_m = np.zeros(3), np.zeros(3)
+    for point, f in zip(points, loads):
+        if not np.any(f):
+            continue
+        dist = np.linalg.norm(skin - point, axis=1)
+        mask = (dist < radius_m) & (geom.normal @ f < 0.0)
+        if np.any(mask):
+            w = geom.area_m2[mask] * (1.0 - dist[mask] / radius_m)
+            forces[mask] += np.outer(w / w.sum(), f)
+        else:
+            direct_f += f
+            direct_m += moment_sum(point[None], f[None])
+    return _finish(forces, positions, direct_f, direct_m)
