@@ -35,7 +35,7 @@ def tree_rss_bytes(process: psutil.Process) -> int:
     return total
 
 
-def run_cold(n_samples: int, field: bool) -> tuple[float, float]:
+def run_cold(n_samples: int, field: bool, keep: Path | None = None) -> tuple[float, float]:
     with tempfile.TemporaryDirectory(prefix=f"bench_validate_{n_samples}_") as tmp:
         work = Path(tmp)
         shutil.copytree(REPO / "config", work / "config")
@@ -46,7 +46,7 @@ def run_cold(n_samples: int, field: bool) -> tuple[float, float]:
         (work / "bench.yaml").write_text(yaml.safe_dump(overrides))
         cmd = [
             sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile"), "-d", str(work),
-            "--configfile", str(work / "bench.yaml"), "-c2", "--quiet", "all", "validate",
+            "--configfile", str(work / "bench.yaml"), "-c2", "validate", "--quiet", "all",
         ]  # fmt: skip
         start = time.perf_counter()
         process = psutil.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -57,6 +57,8 @@ def run_cold(n_samples: int, field: bool) -> tuple[float, float]:
         wall = time.perf_counter() - start
         if process.returncode != 0:
             raise SystemExit(f"n={n_samples}: snakemake failed\n{process.stderr.read().decode()}")
+        if keep is not None:
+            shutil.copytree(work / "results", keep / f"n{n_samples}", dirs_exist_ok=True)
     return wall, peak / 2**20
 
 
@@ -64,10 +66,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 2000])
     parser.add_argument("--field", action="store_true", help="include the NASS/CDS field path")
+    parser.add_argument("--keep-results", type=Path, help="copy each run's results/ here")
     args = parser.parse_args()
     walls = {}
     for n in args.sizes:
-        wall, peak_mb = run_cold(n, args.field)
+        wall, peak_mb = run_cold(n, args.field, args.keep_results)
         walls[n] = wall
         print(f"n={n} wall_s={wall:.1f} peak_rss_mb={peak_mb:.0f}", flush=True)
     if len(walls) > 1:
