@@ -10,7 +10,7 @@ min_version("9.0")
 # The domain package lives beside the rule scripts; the Snakefile checks config with it.
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
 from stochbuck.settings import check_config  # noqa: E402
-from stochbuck.parameters import uses_fitted  # noqa: E402
+from stochbuck.parameters import fitted_parameter_names  # noqa: E402
 
 
 configfile: "config/config.yaml"

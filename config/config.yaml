@@ -37,6 +37,10 @@ pulse:
   library_cases: 805
   library_seed: 2015
   n_eigvecs: 10
+  # Measured yaw-rate and delta-V histories (CSV: test_id, t_ms, yaw_rate_deg_per_s,
+  # delta_v_kmh). When given, rule `fit_yaw_scale` fits the yaw factor distribution and
+  # `yaw_scale` with `source: fitted` in parameters.yaml uses it; null = published factor.
+  yaw_histories_file: null
 
 # Population validation (phase 4): replicates of the under-reporting recode and of the WinSMASH
 # error (thesis: 100 each), the under-reporting rates (share of true injuries missed) and the

@@ -176,3 +176,29 @@ def test_risk_and_validation_rules_on_given_peaks(finished_workdir):
         "fig40_practical_significance",
     ):
         assert (finished_workdir / f"results/figures/{figure}.png").exists()
+
+
+def test_fitted_yaw_scale_reaches_the_design(workdir):
+    from test_yaw_fit import synthetic_histories
+
+    rng = np.random.default_rng(1)
+    synthetic_histories(rng.normal(-0.004, 0.001, 10), rng).to_csv(workdir / "yaw.csv", index=False)
+    params_path = workdir / "config/parameters.yaml"
+    data = yaml.safe_load(params_path.read_text())
+    data["parameters"]["yaw_scale"]["source"] = "fitted"
+    params_path.write_text(yaml.safe_dump(data, sort_keys=False))
+    # without histories the error says which key to set
+    result = run_snakemake(workdir, "-n", "results/design/samples.parquet", check=False)
+    assert result.returncode != 0
+    assert "pulse.yaw_histories_file" in result.stdout + result.stderr
+    config = yaml.safe_load((workdir / "test_config.yaml").read_text())
+    config.setdefault("pulse", yaml.safe_load((REPO / "config/config.yaml").read_text())["pulse"])
+    config["pulse"]["yaw_histories_file"] = "yaw.csv"
+    (workdir / "test_config.yaml").write_text(yaml.safe_dump(config))
+    run_snakemake(workdir, "results/design/samples.parquet")
+    fitted = yaml.safe_load((workdir / "results/fitting/fitted_yaw_scale.yaml").read_text())
+    samples = pd.read_parquet(workdir / "results/design/samples.parquet")
+    assert fitted["parameters"]["yaw_scale"]["mu"] == pytest.approx(-0.004, abs=7e-4)
+    assert samples["yaw_scale"].mean() == pytest.approx(
+        fitted["parameters"]["yaw_scale"]["mu"], abs=5e-4
+    )

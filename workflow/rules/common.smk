@@ -2,12 +2,20 @@ from pathlib import Path
 
 # Shared helpers for the rules: paths and which optional inputs a phase needs.
 
+FITTED_YAW_FILE = "results/fitting/fitted_yaw_scale.yaml"
+
 
 def fitted_parameters_input(wildcards):
-    """The fitting phase's output, only when some parameter asks for `source: fitted`."""
-    if uses_fitted(config["parameters_file"]):
-        return config["fitted_parameters_file"]
-    return []
+    """Fitted-parameter files, only for the parameters that ask for `source: fitted`: the yaw
+    factor from the yaw fit, every other one from the field fits (fitted_parameters_file).
+    """
+    fitted = fitted_parameter_names(config["parameters_file"])
+    files = []
+    if fitted - {"yaw_scale"}:
+        files.append(config["fitted_parameters_file"])
+    if "yaw_scale" in fitted:
+        files.append(FITTED_YAW_FILE)
+    return files
 
 
 def field_input_files(wildcards):
@@ -35,3 +43,14 @@ def validation_summary_inputs(wildcards):
         inputs["field_curves"] = "results/validation/field_curves.csv"
         inputs["field_coefficients"] = "results/validation/field_coefficients.csv"
     return inputs
+
+
+def yaw_histories_input(wildcards):
+    path = config["pulse"]["yaw_histories_file"]
+    if not path:
+        raise ValueError(
+            "parameters.yaw_scale.source: 'fitted' needs measured histories: set "
+            "pulse.yaw_histories_file in the config (CSV: test_id, t_ms, yaw_rate_deg_per_s, "
+            "delta_v_kmh)"
+        )
+    return path

@@ -41,3 +41,16 @@ rule fit_field:
 rule field:
     input:
         rules.fit_field.output,
+
+
+rule fit_yaw_scale:
+    input:
+        histories=yaw_histories_input,
+    output:
+        fitted=FITTED_YAW_FILE,
+        factors="results/fitting/yaw_scale_per_test.csv",
+        figure="results/fitting/yaw_scale_fit.png",
+    log:
+        "logs/fitting/fit_yaw_scale.log",
+    script:
+        "../scripts/fit_yaw_scale.py"

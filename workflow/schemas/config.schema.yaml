@@ -30,6 +30,7 @@ properties:
       library_cases: {type: integer, minimum: 20}
       library_seed: {type: integer, minimum: 0}
       n_eigvecs: {type: integer, minimum: 3, maximum: 20}
+      yaw_histories_file: {type: [string, "null"], default: null}
   validation:
     type: object
     additionalProperties: false

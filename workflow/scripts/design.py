@@ -11,8 +11,7 @@ from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
 from stochbuck.plots import plot_design_marginals  # noqa: E402
 
 sm = snakemake  # noqa: F821
-fitted = sm.input.fitted if sm.input.fitted else None
-catalogue = load_parameter_catalogue(sm.input.parameters, fitted)
+catalogue = load_parameter_catalogue(sm.input.parameters, list(sm.input.fitted))
 age_spec = sm.params.population_age
 age = Marginal("age_years", age_spec["family"], dict(age_spec))
 optimization = None if sm.params.lhs_optimization == "none" else sm.params.lhs_optimization

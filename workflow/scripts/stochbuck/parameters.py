@@ -32,38 +32,54 @@ def _check_catalogue(data: dict, source: str) -> dict[str, Marginal]:
     return marginals
 
 
+def _merged_fitted(paths) -> tuple[dict, str]:
+    """All fitted files as one mapping; a parameter fitted in two files is an error."""
+    merged, origin = {}, {}
+    for path in paths:
+        fitted = load_yaml(path)
+        check_against_schema(fitted, "parameters.schema.yaml", str(path))
+        for name, spec in fitted["parameters"].items():
+            if name in merged:
+                raise ConfigError(f"{path}: parameters.{name}: also fitted in {origin[name]}")
+            merged[name], origin[name] = spec, str(path)
+    return merged, ", ".join(map(str, paths))
+
+
 def load_parameter_catalogue(
-    path: str | Path, fitted_path: str | Path | None = None
+    path: str | Path, fitted_path: str | Path | list | None = None
 ) -> dict[str, Marginal]:
-    """Read and check the catalogue; entries with ``source: fitted`` take the fitted file's values."""
+    """Read and check the catalogue; entries with ``source: fitted`` take the fitted values.
+
+    ``fitted_path``: one fitted file or a list of them (the field fits, the yaw fit, ...).
+    """
     data = load_yaml(path)
     source = str(path)
     check_against_schema(data, "parameters.schema.yaml", source)
     fitted_names = [n for n, s in data["parameters"].items() if s.get("source") == "fitted"]
     if fitted_names:
-        if fitted_path is None:
+        paths = [fitted_path] if isinstance(fitted_path, (str, Path)) else list(fitted_path or [])
+        if not paths:
             raise ConfigError(
                 f"{source}: parameters.{fitted_names[0]}.source: 'fitted' needs the fitting "
                 "phase's fitted_parameters.yaml, but no fitted file was given"
             )
-        fitted = load_yaml(fitted_path)
-        check_against_schema(fitted, "parameters.schema.yaml", str(fitted_path))
+        fitted, fitted_source = _merged_fitted(paths)
         for name in fitted_names:
-            if name not in fitted["parameters"]:
+            if name not in fitted:
                 raise ConfigError(
-                    f"{fitted_path}: parameters.{name}: missing, but {source} asks for "
+                    f"{fitted_source}: parameters.{name}: missing, but {source} asks for "
                     "source: fitted"
                 )
-            spec = dict(fitted["parameters"][name])
+            spec = dict(fitted[name])
             spec["source"] = "fitted"
             data["parameters"][name] = spec
     return _check_catalogue(data, source)
 
 
-def uses_fitted(path: str | Path) -> bool:
-    """Does any catalogue entry ask for fitted values? (decides a workflow input)"""
+def fitted_parameter_names(path: str | Path) -> set[str]:
+    """Catalogue entries that ask for fitted values (decides the design's workflow inputs)."""
     data = load_yaml(path)
-    return any(s.get("source") == "fitted" for s in (data.get("parameters") or {}).values())
+    return {n for n, s in (data.get("parameters") or {}).items() if s.get("source") == "fitted"}
 
 
 def nominal_sample(
