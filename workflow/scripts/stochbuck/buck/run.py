@@ -387,7 +387,8 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     }
     thorax_hist = ThoraxLoadHistory()
     side_force = knee_force = 0.0
-    side_point = np.zeros(3)
+    side_f = np.zeros(len(side_bodies))
+    side_pts = np.zeros((len(side_bodies), 3))
     rim_force = np.zeros(3)
     rim_point = np.zeros(3)
     first_side = np.nan
@@ -448,7 +449,11 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
 
             if k % n_mon == 0:
                 # one contact query for the whole occupant, grouped by the other body
-                side_force, side_point, depth = 0.0, np.zeros(3), 0.0
+                side_force, depth = 0.0, 0.0
+                # per side part (door, arm rest): a door-plus-arm-rest centre of pressure would
+                # put the load between the two parts, where neither touches the chest
+                side_f = np.zeros(len(side_bodies))
+                side_pts = np.zeros((len(side_bodies), 3))
                 knee_force, rim_n, rim_point = 0.0, 0.0, np.zeros(3)
                 for pt in client.getContactPoints(bodyA=occ.body):
                     other, link, f = pt[2], pt[3], pt[9]
@@ -459,14 +464,15 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                     if other in side_bodies:
                         # mechanism II: the torso striking door / arm rest (arms excluded)
                         if link in torso_links and f > 0.0:
-                            side_point = (side_point * side_force + np.asarray(pt[5]) * f) / (
-                                side_force + f
-                            )
+                            j = side_bodies.index(other)
+                            side_pts[j] += np.asarray(pt[5]) * f
+                            side_f[j] += f
                             side_force += f
                     elif other == st.body and f > 0.0:
                         rim_point = (rim_point * rim_n + np.asarray(pt[5]) * f) / (rim_n + f)
                         rim_n += f
                 rim_force = rim_n * axis
+                side_pts /= np.maximum(side_f, 1e-12)[:, None]
                 if side_force > 0.0 and not np.isfinite(first_side):
                     first_side = t
                 if depth > max_pen:
@@ -501,7 +507,10 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                 last_loads = {
                     "belt": ([to_buck(p) for p in belt_pts], [rz_t @ f for f in belt_f]),
                     "airbag": ([to_buck(p) for p in bag_pts], [rz_t @ f for f in bag_f]),
-                    "side_structure": ([to_buck(side_point)], [np.array([0.0, -side_force, 0.0])]),
+                    "side_structure": (
+                        [to_buck(p) for p in side_pts],
+                        [np.array([0.0, -f, 0.0]) for f in side_f],
+                    ),
                     "steering_rim": ([to_buck(rim_point)], [rz_t @ rim_force]),
                 }
                 thorax_hist.append(t, to_buck(thorax_pose[0]), q_th, last_loads)

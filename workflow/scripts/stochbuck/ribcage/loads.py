@@ -211,9 +211,15 @@ class PointLoads:
     points_m: np.ndarray
     forces_n: np.ndarray
     radius_m: float = 0.05
+    # footprint=True: a pad pushed along its force (door trim, arm rest) loads the skin it meets
+    # within radius_m of the force's line of action, however far along the line the recorded
+    # point lies (a rigid-link contact point sits inside or outside the cage's skin)
+    footprint: bool = False
 
     def apply(self, geom, positions, velocities=None) -> LoadResult:
-        return point_loads(geom, positions, self.points_m, self.forces_n, self.radius_m)
+        return point_loads(
+            geom, positions, self.points_m, self.forces_n, self.radius_m, self.footprint
+        )
 
 
 def _vel(velocities, positions):
@@ -519,8 +525,15 @@ def hub_loads(geom, positions, velocities, hub: Hub) -> LoadResult:
     )
 
 
-def point_loads(geom, positions, points_m, forces_n, radius_m=0.05) -> LoadResult:
-    """Each force spread over the skin within `radius_m` of its point that it pushes into."""
+def point_loads(
+    geom, positions, points_m, forces_n, radius_m=0.05, footprint=False
+) -> LoadResult:
+    """Each force spread over the skin within `radius_m` of its point that it pushes into.
+
+    footprint: distance measured normal to the force (a pad's footprint along its line of
+    action); only the skin layer first met along the line takes it (the far side of the chest
+    faces away from the force and is excluded by the normal test).
+    """
     points = np.atleast_2d(np.asarray(points_m, float))
     loads = np.atleast_2d(np.asarray(forces_n, float))
     n = len(positions)
@@ -530,7 +543,11 @@ def point_loads(geom, positions, points_m, forces_n, radius_m=0.05) -> LoadResul
     for point, f in zip(points, loads):
         if not np.any(f):
             continue
-        dist = np.linalg.norm(skin - point, axis=1)
+        rel = skin - point
+        if footprint:
+            u = f / np.linalg.norm(f)
+            rel = rel - np.outer(rel @ u, u)
+        dist = np.linalg.norm(rel, axis=1)
         mask = (dist < radius_m) & (geom.normal @ f < 0.0)
         if np.any(mask):
             w = geom.area_m2[mask] * (1.0 - dist[mask] / radius_m)
