@@ -87,9 +87,21 @@ interior:
     stiffness_kn_per_m: 150.0    # chosen: padded trim over the inner door panel
     damping_kns_per_m: 2.0
   arm_rest:
-    protrusion_mm: 60.0          # chosen: arm rest standing proud of the trim
-    z_range_mm: [200.0, 280.0]   # chosen: at the height of the lower ribs (thesis mechanism II)
+    # Calibrated (issue 8, workflow/scripts/calibrate_ribcage.py, docs/calibration.md) against
+    # the thesis' near-side oblique DOE; was 60 mm proud at z 200-280 mm.
+    # protrusion: allowed 50-100 mm (production door arm rests stand ~5-10 cm proud of the
+    # trim); final 90 mm. Tried 60 / 75 / 80 / 90: the gap to the arm rest sets the delta-V and
+    # PDOF at which mechanism II starts.
+    protrusion_mm: 90.0
+    # height: allowed top 280-360 mm above the H-point, 80 mm tall; final 260-340 mm. It spans
+    # the surrogate's lateral ribs 9-11 where the torso meets it (rest 260-290 mm above the
+    # H-point, 310-340 mm at contact as the torso rolls), the ribs the thesis reports arm-rest
+    # impacts bending. At 200-280 mm the rest met the abdomen below the cage; at 240-320 and
+    # 250-330 mm it loaded floating rib 12 and the cage failed (> 150 mm displacement) at -45.
+    z_range_mm: [260.0, 340.0]
     x_range_mm: [-350.0, 300.0]
+    # chosen, checked in the calibration: 60, 100 and 200 kN/m tried; 60 lets the trunk sink in
+    # (cage failure at -45 deg / 30 km/h), 100 and 200 give the same RMSE; 200 kept
     stiffness_kn_per_m: 200.0
     damping_kns_per_m: 2.0
   b_pillar:

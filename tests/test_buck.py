@@ -126,8 +126,11 @@ def test_door_further_away_delays_contact(oblique45, catalogue, cfg, basis):
 
 
 def test_yaw_turns_interior_with_outboard_motion(catalogue, cfg, basis):
-    """Nose-left yaw (near side) follows the occupant: less outboard motion in the buck."""
-    common = {"delta_v_kmh": 56.0, "pdof_deg": -15.0}
+    """Nose-left yaw (near side) follows the occupant: less outboard motion in the buck.
+
+    The door and arm rest are moved out of reach (+200 mm) so that the side structure, which
+    stops both runs at the same excursion, does not hide the yaw effect."""
+    common = {"delta_v_kmh": 56.0, "pdof_deg": -15.0, "side_structure_distance_mm": 200.0}
     yawed = run_sample(case(catalogue, yaw_scale=-0.0068, **common), cfg, basis)
     no_yaw = run_sample(case(catalogue, yaw_scale=0.0, **common), cfg, basis)
     assert yawed.histories["yaw_rad"].max() > np.radians(3.0)

@@ -525,14 +525,12 @@ def hub_loads(geom, positions, velocities, hub: Hub) -> LoadResult:
     )
 
 
-def point_loads(
-    geom, positions, points_m, forces_n, radius_m=0.05, footprint=False
-) -> LoadResult:
+def point_loads(geom, positions, points_m, forces_n, radius_m=0.05, footprint=False) -> LoadResult:
     """Each force spread over the skin within `radius_m` of its point that it pushes into.
 
     footprint: distance measured normal to the force (a pad's footprint along its line of
-    action); only the skin layer first met along the line takes it (the far side of the chest
-    faces away from the force and is excluded by the normal test).
+    action); only the skin layer first met along the line takes it (within radius_m of the most
+    upstream facing skin point; the far side of the chest is excluded).
     """
     points = np.atleast_2d(np.asarray(points_m, float))
     loads = np.atleast_2d(np.asarray(forces_n, float))
@@ -544,11 +542,18 @@ def point_loads(
         if not np.any(f):
             continue
         rel = skin - point
+        facing = geom.normal @ f < 0.0
         if footprint:
             u = f / np.linalg.norm(f)
-            rel = rel - np.outer(rel @ u, u)
+            along = rel @ u
+            rel = rel - np.outer(along, u)
+            # the pad stops at the first skin it meets: only skin within radius_m (a curved
+            # flank's depth under the pad) of the most upstream facing point takes the load
+            first = (np.linalg.norm(rel, axis=1) < radius_m) & facing
+            if np.any(first):
+                facing &= along <= along[first].min() + radius_m
         dist = np.linalg.norm(rel, axis=1)
-        mask = (dist < radius_m) & (geom.normal @ f < 0.0)
+        mask = (dist < radius_m) & facing
         if np.any(mask):
             w = geom.area_m2[mask] * (1.0 - dist[mask] / radius_m)
             forces[mask] += np.outer(w / w.sum(), f)

@@ -38,9 +38,7 @@ def matrix_from_quat_xyzw(q: np.ndarray) -> np.ndarray:
     )
 
 
-def thorax_frame_loads(
-    arrays: dict, k: int, sources=SOURCES
-) -> tuple[np.ndarray, np.ndarray]:
+def thorax_frame_loads(arrays: dict, k: int, sources=SOURCES) -> tuple[np.ndarray, np.ndarray]:
     """The recorded load points and forces of record k from `sources`, in the thorax frame."""
     rot = matrix_from_quat_xyzw(arrays["quat_xyzw"][k])
     origin = arrays["position_m"][k]

@@ -1,0 +1,171 @@
+"""Phase-5 DOE and injury-mechanism classification (issue 4 item 5, issue 8)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from stochbuck import mechanisms as mech
+from stochbuck import risk
+from stochbuck.buck import load_buck_config
+from stochbuck.pulse import load_pulse_basis
+from stochbuck.ribcage import RibCage
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_doe_grid_has_the_published_cells_only():
+    grid = mech.doe_grid()
+    assert list(grid.columns) == ["delta_v_kmh", "pdof_deg"]
+    cells = set(zip(grid["pdof_deg"], grid["delta_v_kmh"]))
+    assert len(cells) == len(grid) == 6 * 4 - 4
+    for excluded in [(-15.0, 30.0), (-35.0, 80.0), (-45.0, 70.0), (-45.0, 80.0)]:
+        assert excluded not in cells
+    # every cell the thesis published is in the grid, and nothing else
+    assert cells == set(mech.PUBLISHED_AIS3_AGE30)
+    custom = mech.doe_grid((40.0, 60.0), (-15.0,), excluded_cells=[(-15.0, 60.0)])
+    assert custom.to_dict("records") == [{"delta_v_kmh": 40.0, "pdof_deg": -15.0}]
+
+
+def test_classification_rules():
+    assert mech.classify_mechanism(0.0, 0.9) == "I"  # no contact: cannot be the door
+    assert mech.classify_mechanism(0.5, 0.9) == "I"  # a graze below the force threshold
+    assert mech.classify_mechanism(5.0, 0.1) == "I"
+    assert mech.classify_mechanism(5.0, 0.5) == "I+II"
+    assert mech.classify_mechanism(5.0, 0.9) == "II"
+    assert mech.classify_mechanism(float("nan"), 0.9) == "I"
+
+
+def test_side_share_attributes_the_added_fracture_probability():
+    fit = risk.fit_weibull()
+    frontal = np.full(24, 0.005)
+    frontal[3:6] = 0.03  # inboard mid ribs from the belt
+    same = mech.side_structure_share(frontal, frontal, fit)
+    assert same == 0.0
+    with_door = frontal.copy()
+    with_door[12 + 8 : 12 + 11] = 0.04  # outboard ribs 9-11 from the arm rest
+    share = mech.side_structure_share(with_door, frontal, fit)
+    p_all = fit.cdf(with_door, mech.MECHANISM_AGE_YEARS)
+    p_front = fit.cdf(frontal, mech.MECHANISM_AGE_YEARS)
+    assert share == pytest.approx((p_all - p_front).sum() / p_all.sum())
+    assert 0.25 < share < 0.75
+    # tiny strains: the share falls back to strain, still in [0, 1]
+    low = np.full(24, 1e-4)
+    low_door = low.copy()
+    low_door[20] = 3e-4
+    assert mech.side_structure_share(low_door, low, fit) == pytest.approx(2e-4 / low_door.sum())
+
+
+def _synthetic_doe():
+    rows = []
+    for pdof, risks in {-15.0: [0.0, 0.2, 0.6, 0.9], -45.0: [0.7, 0.9, 1.0, 1.0],
+                        -25.0: [0.0, 0.1, 0.2, 0.3]}.items():  # fmt: skip
+        for dv, p in zip([30.0, 40.0, 50.0, 60.0], risks):
+            rows.append({"delta_v_kmh": dv, "pdof_deg": pdof, "age_years": 30.0, "p_ais2": p,
+                         "p_ais3": p, "expected_nfr": 3 * p, "mechanism": "I"})  # fmt: skip
+    return pd.DataFrame(rows, columns=mech.DOE_COLUMNS)
+
+
+def test_dv50_interpolation_is_exact_on_a_synthetic_table():
+    dv50 = mech.dv50_by_pdof(_synthetic_doe(), 30.0)
+    # -15: 0.2 at 40, 0.6 at 50 -> 40 + 0.3 / 0.4 * 10
+    assert dv50[-15.0] == pytest.approx(47.5)
+    assert np.isnan(dv50[-25.0])  # never reaches 0.5
+    assert np.isnan(dv50[-45.0])  # already above 0.5 at the lowest delta-V
+    assert list(dv50.index) == [-15.0, -25.0, -45.0]
+
+
+def test_layout_and_writers(tmp_path):
+    doe = _synthetic_doe()
+    table = mech.layout_table(doe)
+    assert list(table.index) == [-15.0, -25.0, -45.0]
+    assert list(table.columns) == [30.0, 40.0, 50.0, 60.0]
+    md = mech.markdown_table(mech.published_table())
+    assert md.splitlines()[0] == "| PDOF \\ dV | 30 | 40 | 50 | 60 | 70 | 80 |"
+    assert "| -15 |  | 0.00 | 0.08 | 0.28 | 0.68 | 0.90 |" in md
+    mech.write_layout_csv(table, tmp_path / "t.csv")
+    back = pd.read_csv(tmp_path / "t.csv", index_col=0)
+    assert back.loc[-15.0, "dv_50_kmh"] == pytest.approx(0.6)
+    assert mech.plot_heatmap(doe, tmp_path / "h.png").exists()
+    assert mech.rmse_vs_published(
+        pd.DataFrame(
+            [
+                {"delta_v_kmh": v, "pdof_deg": p, "age_years": 30.0, "p_ais3": r}
+                for (p, v), r in mech.PUBLISHED_AIS3_AGE30.items()
+            ]  # fmt: skip
+        )
+    ) == pytest.approx(0.0)
+
+
+@pytest.fixture(scope="module")
+def reduced_doe(catalogue):
+    cfg = load_buck_config(REPO / "config" / "buck.yaml")
+    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    grid = mech.doe_grid((30.0, 50.0, 70.0), (-15.0, -45.0), excluded_cells=[(-45.0, 70.0)])
+    return grid, mech.run_doe(grid, catalogue, cfg, basis, cage, ages=(30.0, 70.0))
+
+
+def test_doe_table_rows_and_columns(reduced_doe):
+    grid, (peaks, doe) = reduced_doe
+    assert list(doe.columns) == mech.DOE_COLUMNS
+    assert len(doe) == 2 * len(grid)
+    assert set(zip(doe["pdof_deg"], doe["delta_v_kmh"])) == set(
+        zip(grid["pdof_deg"], grid["delta_v_kmh"])
+    )
+    assert (peaks["status"] == "ok").all()
+    assert doe["mechanism"].isin(["I", "II", "I+II"]).all()
+    assert doe[["p_ais2", "p_ais3"]].apply(lambda c: c.between(0, 1)).all().all()
+    # age enters through the strain threshold only: older is never safer
+    young = doe[doe["age_years"] == 30.0].reset_index(drop=True)
+    old = doe[doe["age_years"] == 70.0].reset_index(drop=True)
+    assert (old["p_ais3"] >= young["p_ais3"] - 1e-12).all()
+
+
+def test_risk_grows_with_delta_v_along_each_pdof(reduced_doe):
+    _, (_, doe) = reduced_doe
+    young = doe[doe["age_years"] == 30.0]
+    for pdof, row in young.groupby("pdof_deg"):
+        p = row.sort_values("delta_v_kmh")["p_ais3"].to_numpy()
+        steps = np.diff(p)
+        # ties only where both ends are saturated at 0 or 1
+        flat_ok = (np.minimum(p[:-1], p[1:]) > 0.99) | (np.maximum(p[:-1], p[1:]) < 0.01)
+        assert np.all((steps > 0) | ((np.abs(steps) < 1e-3) & flat_ok)), (pdof, p)
+    assert young["p_ais3"].max() > 0.5  # the grid reaches injurious severities
+
+
+def test_mechanism_ii_at_steep_angle_high_delta_v_not_at_shallow_low(reduced_doe):
+    _, (peaks, doe) = reduced_doe
+    cell = doe.set_index(["age_years", "pdof_deg", "delta_v_kmh"])["mechanism"]
+    assert cell[(30.0, -45.0, 50.0)] in ("II", "I+II")
+    assert cell[(30.0, -15.0, 30.0)] == "I"
+    steep = peaks[(peaks["pdof_deg"] == -45.0) & (peaks["delta_v_kmh"] == 50.0)].iloc[0]
+    # the side structure bends the lower outboard ribs (9-12) more than the belt alone does
+    lower_out = [f"rib_strain_out_{k}" for k in range(9, 13)]
+    assert steep[lower_out].max() > 1.5 * max(steep[[f"frontal_{c}" for c in lower_out]])
+
+
+def test_side_pad_footprint_reaches_the_ribs_an_off_skin_point_misses():
+    # A door/arm-rest force recorded at the buck's rigid-trunk contact point (inside the chest,
+    # at the height of the lower ribs) pushing inboard: spread along its line of action it loads
+    # the outboard lower ribs; a sphere around the off-skin point finds no skin and passes it
+    # straight to the thorax.
+    from stochbuck.ribcage.loads import PointLoads
+
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    geom = cage.geometry
+    lateral = np.flatnonzero((geom.level == 10) & (geom.side > 0))
+    skin = geom.skin0_m[lateral[np.argmax(geom.skin0_m[lateral, 1])]]
+    point = skin - np.array([0.0, 0.09, 0.0])  # 90 mm inside the flank
+    force = np.array([0.0, -1500.0, 0.0])
+    sphere = PointLoads(point, force, 0.06).apply(geom, cage.positions_m)
+    pad = PointLoads(point, force, 0.06, footprint=True).apply(geom, cage.positions_m)
+    assert np.abs(sphere.forces_n).sum() < 1.0
+    loaded = np.linalg.norm(pad.forces_n, axis=1) > 0.0
+    assert loaded.any()
+    assert np.all(geom.side[loaded] > 0)  # only the outboard face, never the far side
+    assert set(geom.level[loaded]) <= {8, 9, 10, 11, 12}
+    assert pad.forces_n.sum(axis=0) == pytest.approx(force, abs=1e-6)

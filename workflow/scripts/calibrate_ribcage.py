@@ -1,0 +1,287 @@
+"""Phase-5 calibration check: the near-side oblique DOE at nominal parameters vs the thesis.
+
+Run from the repo root:
+
+    python workflow/scripts/calibrate_ribcage.py [--quick] [--jobs 2] [--no-write]
+
+Runs the study.md Phase 5 design (delta-V 30-80 km/h x PDOF -15..-45 deg, the thesis' blank
+cells left out) through the buck, the rib cage and the risk chain with every parameter at its
+nominal value, prints the model's 30-year-old AIS3+ table next to the published one, the RMSE
+over the published cells and where mechanism II starts, and writes docs/calibration.md (the
+tables, the mechanism table, delta-V at 50 % risk, and the calibrated parameters with their
+allowed ranges and the values found in config/buck.yaml and config/ribcage.yaml).
+
+--quick runs a 2 x 2 sub-grid (fast smoke run; does not write the document unless --write).
+The calibration itself (which values the configs hold) was done by hand with this script as the
+objective; the parameter table below records what was tuned, in which range and why.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from stochbuck import mechanisms as mech  # noqa: E402
+from stochbuck.buck import load_buck_config  # noqa: E402
+from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
+from stochbuck.pulse import load_pulse_basis  # noqa: E402
+from stochbuck.ribcage import RibCage  # noqa: E402
+from stochbuck.settings import load_yaml  # noqa: E402
+
+BUCK_CONFIG = Path("config/buck.yaml")
+RIBCAGE_CONFIG = Path("config/ribcage.yaml")
+PARAMETERS = Path("config/parameters.yaml")
+DOC = Path("docs/calibration.md")
+AGES = (30.0, 70.0)
+
+# What was calibrated: (config file, key path, allowed range, unit, why this range). The values
+# are read from the configs when the document is written, so the record cannot drift from them.
+CALIBRATED = [
+    (
+        BUCK_CONFIG,
+        ("interior", "arm_rest", "protrusion_mm"),
+        "50-100 (tried 60, 75, 80, 90; was 60)",
+        "mm proud of the door trim",
+        "production door arm rests stand ~5-10 cm proud of the trim; the gap sets the delta-V "
+        "and PDOF at which the torso reaches the arm rest (mechanism II onset)",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "arm_rest", "z_range_mm"),
+        "top 280-360, 80 mm tall (tried 200-280, 240-320, 250-330, 260-340; was 200-280)",
+        "mm above the H-point",
+        "spans the surrogate's lateral ribs 9-11 where the torso meets it (the thesis: arm-rest "
+        "impacts bend ribs 9-11); 200-280 met the abdomen below the cage, 240-320 and 250-330 "
+        "loaded floating rib 12 until the cage failed (> 150 mm) at -45 deg",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "arm_rest", "stiffness_kn_per_m"),
+        "50-200 (tried 60, 100, 150, 200; kept 200)",
+        "kN/m",
+        "padded arm rest on the inner door panel; 60 let the trunk sink in (cage failure), "
+        "100 and 200 gave the same RMSE",
+    ),
+]
+
+
+def _get(cfg: dict, path: tuple[str, ...]):
+    for key in path:
+        cfg = cfg[key]
+    return cfg
+
+
+def _run_cells(args):
+    """One worker: its share of the grid (own pybullet client, own cage)."""
+    grid, buck_path, cage_path = args
+    catalogue = load_parameter_catalogue(PARAMETERS)
+    cfg = load_buck_config(buck_path)
+    basis = load_pulse_basis(Path(cfg["pulse_basis_file"]))
+    cage = RibCage.from_config(cage_path)
+    peaks, _ = mech.run_doe(grid, catalogue, cfg, basis, cage, ages=AGES)
+    return peaks
+
+
+def run(
+    grid: pd.DataFrame, jobs: int, buck_path=BUCK_CONFIG, cage_path=RIBCAGE_CONFIG
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Peaks and doe table for the grid; cells split over `jobs` processes (results identical
+    to a serial run: every sample starts from the same settled state)."""
+    grid = grid.reset_index(drop=True)
+    parts = [grid.iloc[i::jobs] for i in range(jobs)] if jobs > 1 else [grid]
+    if jobs > 1:
+        with ProcessPoolExecutor(jobs) as pool:
+            peaks_parts = list(pool.map(_run_cells, [(p, buck_path, cage_path) for p in parts]))
+    else:
+        peaks_parts = [_run_cells((grid, buck_path, cage_path))]
+    peaks = pd.concat(peaks_parts, ignore_index=True)
+    peaks = peaks.sort_values(["pdof_deg", "delta_v_kmh"], ascending=[False, True])
+    peaks = peaks.reset_index(drop=True)
+    peaks["sample"] = np.arange(len(peaks))
+    from stochbuck import risk
+
+    table = risk.risk_table(peaks, AGES, risk.fit_weibull())
+    cells = peaks[["sample", "delta_v_kmh", "pdof_deg", "mechanism"]]
+    doe = table.merge(cells, on="sample")[mech.DOE_COLUMNS]
+    doe = doe.sort_values(["age_years", "pdof_deg", "delta_v_kmh"], ascending=[True, False, True])
+    return peaks, doe.reset_index(drop=True)
+
+
+def mechanism_onset(doe: pd.DataFrame) -> pd.Series:
+    """Per delta-V: the smallest |PDOF| at which the side structure contributes (II or I+II)."""
+    sub = doe[np.isclose(doe["age_years"], 30.0)]
+    out = {}
+    for dv, rows in sub.groupby("delta_v_kmh"):
+        hit = rows[rows["mechanism"].isin(["II", "I+II"])]
+        out[float(dv)] = float(hit["pdof_deg"].max()) if len(hit) else np.nan
+    return pd.Series(out, name="mechanism_ii_from_pdof_deg")
+
+
+def strain_table(peaks: pd.DataFrame) -> str:
+    cols = ["delta_v_kmh", "pdof_deg", "mechanism", "side_share_ii", "side_structure_force_kn",
+            "side_structure_contact_ms", "thorax_yaw_at_side_contact_deg", "chest_deflection_mm",
+            "shoulder_belt_force_kn"]  # fmt: skip
+    head = "| dV | PDOF | mech. | side share | side kN | side contact ms | thorax yaw there (deg) "
+    head += "| defl. mm | belt kN | inboard 1-12 (%) | outboard 1-12 (%) |\n"
+    head += "|---" * 11 + "|\n"
+    lines = []
+    for _, r in peaks.iterrows():
+        cells = [f"{r[c]:g}" if isinstance(r[c], float) else str(r[c]) for c in cols[:3]]
+        cells += [f"{r[c]:.2f}" for c in cols[3:4]] + [f"{r[c]:.1f}" for c in cols[4:]]
+        for side in ("in", "out"):
+            cells.append(" ".join(f"{100 * r[f'rib_strain_{side}_{k}']:.1f}" for k in range(1, 13)))
+        lines.append("| " + " | ".join(cells) + " |")
+    return head + "\n".join(lines) + "\n"
+
+
+def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
+    model = mech.layout_table(doe, "p_ais3", 30.0)
+    published = mech.published_table()
+    rmse = mech.rmse_vs_published(doe)
+    diff = model - published
+    dv50 = mech.dv50_by_pdof(doe, 30.0)
+    onset = mechanism_onset(doe)
+    buck, cage = load_yaml(BUCK_CONFIG), load_yaml(RIBCAGE_CONFIG)
+    out = ["# Phase-5 calibration: near-side oblique DOE vs the thesis\n\n",
+           "Written by `python workflow/scripts/calibrate_ribcage.py` (do not edit by hand). "
+           "Nominal parameters in every cell (`stochbuck.parameters.nominal_sample`), buck "
+           "`config/buck.yaml`, rib cage `config/ribcage.yaml`, risk `stochbuck.risk` "
+           "(Weibull MLE fit). Mechanism classification: `stochbuck.mechanisms` (side-structure "
+           f"force >= {mech.SIDE_FORCE_THRESHOLD_KN:g} kN and a side-structure share of the "
+           f"expected fractured ribs >= {mech.SHARE_SIGNIFICANT:.0%} for I+II, > "
+           f"{1 - mech.SHARE_SIGNIFICANT:.0%} for II; the share comes from replaying the cage "
+           "with belt + airbag + rim loads only).\n\n",
+           "## AIS3+ risk, 30-year-old\n\n", "Model:\n\n", mech.markdown_table(model),
+           "\nPublished (study.md, Iraeus 2015):\n\n", mech.markdown_table(published),
+           "\nModel minus published:\n\n", mech.markdown_table(diff),
+           f"\n**RMSE over the {len(mech.PUBLISHED_AIS3_AGE30)} published cells: {rmse:.3f}** "
+           "(target <= 0.15).\n\n",
+           "## AIS3+ risk, 70-year-old (model)\n\n", mech.markdown_table(
+               mech.layout_table(doe, "p_ais3", 70.0)),
+           "\n## Expected number of fractured ribs, 30-year-old (model)\n\n",
+           mech.markdown_table(mech.layout_table(doe, "expected_nfr", 30.0)),
+           "\n## Mechanism per cell\n\n", mech.markdown_table(mech.layout_table(doe, "mechanism")),
+           "\nSide-structure share of the expected fractured ribs:\n\n",
+           mech.markdown_table(peaks.pivot(index="pdof_deg", columns="delta_v_kmh",
+                                           values="side_share_ii").sort_index(ascending=False)),
+           "\nMechanism II (or I+II) from PDOF (smallest |PDOF| per delta-V; published: between "
+           "-25 and -35 deg, at smaller angles for higher delta-V):\n\n",
+           "| dV (km/h) | " + " | ".join(f"{v:g}" for v in onset.index) + " |\n",
+           "|---" * (len(onset) + 1) + "|\n",
+           "| from PDOF | " + " | ".join("none in the cells run" if not np.isfinite(v) else f"{v:g}"
+                                         for v in onset) + " |\n",
+           "\n## Delta-V at 50 % AIS3+ risk, 30-year-old\n\n",
+           "| PDOF | model (km/h) | published (km/h) |\n|---|---|---|\n"]  # fmt: skip
+    for pdof, v in dv50.items():
+        lo, hi = mech.PUBLISHED_DV50_KMH[pdof]
+        lowest = model.loc[pdof].dropna()
+        if np.isfinite(v):
+            model_v = f"{v:.1f}"
+        elif len(lowest) and lowest.iloc[0] >= 0.5:
+            model_v = f"< {lowest.index[0]:g} ({lowest.iloc[0]:.2f} at {lowest.index[0]:g})"
+        else:
+            model_v = "not reached in the grid"
+        out.append(f"| {pdof:g} | {model_v} | {lo:g}-{hi:g} |\n")
+    out.append("\n## Calibrated parameters\n\n| parameter | allowed range | final value | why |\n"
+               "|---|---|---|---|\n")  # fmt: skip
+    for path, keys, rng, unit, why in CALIBRATED:
+        value = _get(buck if path == BUCK_CONFIG else cage, keys)
+        out.append(f"| `{path.name}: {'.'.join(keys)}` ({unit}) | {rng} | {value} | {why} |\n")
+    for name, spec in cage["free_parameters"].items():
+        lo, hi = spec["bounds"]
+        out.append(f"| `ribcage.yaml: free_parameters.{name}` | {lo}-{hi} | {spec['nominal']} | "
+                   "rib cage free parameter (docs/ribcage.md) |\n")  # fmt: skip
+    out.append("\n## Per-run strains and loads\n\n" + strain_table(peaks))
+    out.append(NOTES)
+    return "".join(out)
+
+
+NOTES = """
+## Physics changed for this calibration
+
+* `buck/run.py` records the torso's side-structure contact per part (door, arm rest), each with
+  its own centre of pressure; one door-plus-arm-rest centre of pressure put the load between the
+  parts, where neither touches the chest.
+* `ribcage/replay.py` spreads side-structure forces as pad footprints along their line of action
+  (`ribcage.loads.PointLoads(footprint=True)`): the buck's contact point lies on its rigid trunk
+  ellipsoids (often the abdomen link), not on the cage's skin, and a 60 mm sphere around it
+  missed the ribs the pad presses on. `replay_history(..., sources=...)` replays a subset of the
+  sources (used for the mechanism attribution).
+* The rib cage's free parameters were not changed: the errors below come from where and when
+  the side structure loads the chest, not from the cage's stiffness, and the frontal row
+  (-15 deg) already sits close to the published values.
+
+## Where it stands (read with the tables above)
+
+* -15 deg (mechanism I, belt + airbag) follows the published row within about 0.1.
+* -35 and -45 deg: mechanism II (arm rest on the lower outboard ribs 9-11, with rib 12) gives the
+  jump in risk between -25 and -35 deg, and dV50 drops to ~40 km/h as published. The onset with
+  delta-V is too gradual at -35 and too early at -45 (30 km/h already well above the published
+  0.01): the one-way replay is force controlled, so the full rigid-trunk contact force of the
+  buck (10-20 kN at -45 deg) goes into the cage, where the flesh, pelvis and arm of a real
+  occupant would share it.
+* -25 deg is the largest error: mechanism II should start there at high delta-V (published
+  0.95 at 70 km/h), but the model's torso reaches the arm rest with its back. The buck's thorax
+  turns about its own long axis towards the inboard side (heading -30 to -100 deg by 70-110 ms,
+  also at PDOF 0: the outboard, belted shoulder moves forward while the short buckle-side
+  segment holds the lower inboard chest; see "thorax yaw there" in the per-run table), so at -25
+  and partly -35 deg the arm rest presses on the posterior ribs near the spine, which hardly
+  strains them. Mechanism II therefore starts at -35 deg at every delta-V instead of earlier
+  for higher delta-V. This is buck kinematics (belt routing points fixed on the body, no
+  sliding of the webbing over the chest), not a rib-cage parameter, and was left for the buck.
+* Side effect on the buck: with the arm rest now within reach of the chest, the torso also
+  meets it late (after ~100 ms) in near-frontal runs, at -15 deg / 56 km/h with and without yaw
+  alike, so both runs stop at the same outboard excursion (~215 mm). tests/test_buck.py's
+  `test_yaw_turns_interior_with_outboard_motion` (yaw must reduce that excursion by > 5 mm)
+  fails for this reason; with the former arm rest (60 mm proud at 200-280 mm) it passes and
+  the DOE loses mechanism II (RMSE ~0.57).
+* Suggested next steps: let the shoulder belt slide across the chest (or re-check the torso
+  twist against the thesis' kinematics); replay door and arm rest as displacement-controlled
+  contacts (`ribcage.loads.SidePlane` / `ArmRest` placed from the buck geometry) instead of
+  recorded forces.
+"""
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="2 x 2 sub-grid, no document")
+    parser.add_argument("--write", action="store_true", help="write the document with --quick")
+    parser.add_argument("--no-write", action="store_true", help="do not write the document")
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes (cores)")
+    parser.add_argument(
+        "--buck-config", type=Path, default=BUCK_CONFIG, help="trial buck config (no document)"
+    )
+    parser.add_argument(
+        "--ribcage-config", type=Path, default=RIBCAGE_CONFIG, help="trial cage config (no doc)"
+    )
+    args = parser.parse_args(argv)
+    if args.quick:
+        grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))
+    else:
+        grid = mech.doe_grid()
+    peaks, doe = run(grid, max(1, args.jobs), args.buck_config, args.ribcage_config)
+    trial = args.buck_config != BUCK_CONFIG or args.ribcage_config != RIBCAGE_CONFIG
+    model = mech.layout_table(doe, "p_ais3", 30.0)
+    pd.set_option("display.width", 120)
+    print("model AIS3+ (age 30):\n", model.round(2).to_string())
+    print("published:\n", mech.published_table().to_string())
+    print("mechanism:\n", mech.layout_table(doe, "mechanism").to_string())
+    print("dV50 (age 30):\n", mech.dv50_by_pdof(doe, 30.0).round(1).to_string())
+    print("mechanism II from PDOF:\n", mechanism_onset(doe).to_string())
+    if not args.quick:
+        print(f"RMSE over the published cells: {mech.rmse_vs_published(doe):.3f}")
+    if (not args.quick or args.write) and not args.no_write and not trial:
+        DOC.write_text(document(peaks, doe))
+        print(f"wrote {DOC}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
