@@ -41,6 +41,7 @@ rule validate:
         rules.rib_probability_figure.output,
         rules.validation_summary.output,
         rules.fit_field.output if config["field_data"]["nass_dir"] else [],
+        rules.fit_edr_bias.output if config["field_data"]["edr_matched_file"] else [],
 
 
 rule all:

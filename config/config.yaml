@@ -77,6 +77,10 @@ field_data:
   # The thesis selection: case years and minimum model year.
   case_years: [2000, 2012]
   min_model_year: 2000
+  # EDR-matched cases (CSV: edr_dvx_kmh, winsmash_dvx_kmh, small_overlap 0/1, winsmash_2008
+  # 0/1, examiner_comment -1/0/1, edr_pulse_angle_deg, pdof_deg) for the thesis Table 6 bias
+  # regression and the Figure 25 PDOF-vs-pulse-angle slope; null = not available.
+  edr_matched_file: null
 
 # Thesis Figure 2: Monte Carlo of the stress in a bolt with a normally distributed diameter.
 bolt:

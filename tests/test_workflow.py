@@ -202,3 +202,18 @@ def test_fitted_yaw_scale_reaches_the_design(workdir):
     assert samples["yaw_scale"].mean() == pytest.approx(
         fitted["parameters"]["yaw_scale"]["mu"], abs=5e-4
     )
+
+
+def test_edr_matched_cases_give_table6_and_figure25(workdir):
+    from test_field import _edr_table
+
+    _edr_table(np.random.default_rng(2)).to_csv(workdir / "edr.csv", index=False)
+    config = yaml.safe_load((workdir / "test_config.yaml").read_text())
+    config["field_data"]["edr_matched_file"] = "edr.csv"
+    (workdir / "test_config.yaml").write_text(yaml.safe_dump(config))
+    run_snakemake(workdir, "results/fitting/winsmash_vs_edr.csv")
+    table6 = pd.read_csv(workdir / "results/fitting/winsmash_vs_edr.csv").set_index("term")
+    assert (abs(table6["estimate"] - table6["published"]) < 4 * table6["std_error"]).all()
+    slope = pd.read_csv(workdir / "results/fitting/pdof_vs_pulse_angle.csv")
+    assert slope.loc[0, "slope"] == pytest.approx(0.65, abs=0.05)
+    assert (workdir / "results/figures/fig25_pdof_vs_pulse_angle.png").exists()

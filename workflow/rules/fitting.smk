@@ -54,3 +54,20 @@ rule fit_yaw_scale:
         "logs/fitting/fit_yaw_scale.log",
     script:
         "../scripts/fit_yaw_scale.py"
+
+
+rule fit_edr_bias:
+    input:
+        cases=config["field_data"]["edr_matched_file"] or [],
+    output:
+        table6="results/fitting/winsmash_vs_edr.csv",
+        angle="results/fitting/pdof_vs_pulse_angle.csv",
+        fig25=report(
+            "results/figures/fig25_pdof_vs_pulse_angle.png",
+            caption="../report/fig25_pdof_vs_pulse_angle.rst",
+            category="Boundary conditions",
+        ),
+    log:
+        "logs/fitting/fit_edr_bias.log",
+    script:
+        "../scripts/fit_edr_bias.py"

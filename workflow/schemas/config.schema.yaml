@@ -72,6 +72,7 @@ properties:
         items: {type: integer}
         default: [2000, 2012]
       min_model_year: {type: integer, default: 2000}
+      edr_matched_file: {type: [string, "null"], default: null}
   bolt:
     type: object
     additionalProperties: false
