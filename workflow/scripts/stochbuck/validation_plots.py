@@ -70,6 +70,14 @@ def _under_reported_sources(curves: pd.DataFrame) -> list[tuple[float, str]]:
     return sorted(pairs.itertuples(index=False, name=None))
 
 
+def _under_reported_lines(ax, curves, outcome: str, age: float, band: bool, **style) -> None:
+    """One line per simulated under-reporting rate, in a fixed colour per rate."""
+    for k, (rate, source) in enumerate(_under_reported_sources(curves)):
+        color = UNDER_REPORTED_COLORS[k % len(UNDER_REPORTED_COLORS)]
+        label = f"field, {100 * rate:g} % under-reported"
+        _line(ax, _select(curves, source, outcome, age), label, band, color=color, **style)
+
+
 def _panels(ages: Sequence[float]):
     fig, axes = plt.subplots(
         len(OUTCOMES), len(ages), figsize=(5.2 * len(ages), 4.0 * len(OUTCOMES)), squeeze=False
@@ -108,17 +116,7 @@ def plot_field_vs_simulation(
             sim = _select(curves, SOURCE_SIM_WINSMASH, outcome, age)
             _line(ax, sim, "simulation, WinSMASH delta-V", False, color="C0", lw=2)
             _line(ax, _select(curves, SOURCE_FIELD, outcome, age), "field", True, color="k")
-            for k, (rate, source) in enumerate(_under_reported_sources(curves)):
-                color = UNDER_REPORTED_COLORS[k % len(UNDER_REPORTED_COLORS)]
-                field = _select(curves, source, outcome, age)
-                _line(
-                    ax,
-                    field,
-                    f"field, {100 * rate:g} % under-reported",
-                    False,
-                    color=color,
-                    ls="--",
-                )
+            _under_reported_lines(ax, curves, outcome, age, band=False, ls="--")
             _finish_axis(ax, outcome, age)
     note = "" if has_field else " (no field data given: simulation only)"
     _save(fig, path, "Field vs simulated risk curves" + note)
@@ -140,10 +138,7 @@ def plot_under_reporting(
             ax = axes[i, j]
             field = _select(curves, SOURCE_FIELD, outcome, age)
             _line(ax, field, "field, as coded (0 %)", True, color="k")
-            for k, (rate, source) in enumerate(_under_reported_sources(curves)):
-                color = UNDER_REPORTED_COLORS[k % len(UNDER_REPORTED_COLORS)]
-                label = f"field, {100 * rate:g} % under-reported"
-                _line(ax, _select(curves, source, outcome, age), label, True, color=color)
+            _under_reported_lines(ax, curves, outcome, age, band=True)
             if not has_field:
                 ax.text(0.5, 0.5, "no field data given", ha="center", transform=ax.transAxes)
             _finish_axis(ax, outcome, age)
