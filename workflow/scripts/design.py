@@ -6,14 +6,14 @@ sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an i
 sys.stderr = open(snakemake.log[0], "w")
 
 from stochbuck.design import sample_design  # noqa: E402
-from stochbuck.distributions import Marginal  # noqa: E402
 from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
 from stochbuck.plots import plot_design_marginals  # noqa: E402
+from stochbuck.settings import population_age_marginal  # noqa: E402
 
 sm = snakemake  # noqa: F821
 catalogue = load_parameter_catalogue(sm.input.parameters, list(sm.input.fitted))
-age_spec = sm.params.population_age
-age = Marginal("age_years", age_spec["family"], dict(age_spec))
+# the same checked construction the Snakefile used when it loaded the config
+age = population_age_marginal({"population_age": dict(sm.params.population_age)})
 optimization = None if sm.params.lhs_optimization == "none" else sm.params.lhs_optimization
 design = sample_design(catalogue, sm.params.n_samples, sm.params.seed, age, optimization)
 design.to_parquet(sm.output.samples, index=False)
