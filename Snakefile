@@ -27,6 +27,8 @@ include: "workflow/rules/pulse.smk"
 include: "workflow/rules/fitting.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/mechanisms.smk"
+include: "workflow/rules/ablation.smk"
 
 
 rule validate:

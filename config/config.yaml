@@ -53,6 +53,24 @@ validation:
 
 # Simulation batch size: samples per job (one pybullet client per job). A sample's result does
 # not depend on the batch it runs in.
+# Phase 5 design of experiments (`mechanisms` target): nominal parameters on a delta-V x PDOF
+# grid; excluded cells are [pdof_deg, delta_v_kmh] pairs the thesis did not run (study.md).
+mechanisms:
+  delta_v_kmh: [30, 40, 50, 60, 70, 80]
+  pdof_deg: [-15, -25, -35, -45]
+  excluded_cells: [[-15, 30], [-35, 80], [-45, 70], [-45, 80]]
+  ages_years: [30, 70]
+
+# Boundary-condition ablation (`ablation` target, Iraeus & Lindquist 2014): a random subset of
+# the population rerun without yaw, with a constant pulse angle and without IP intrusion.
+# age_years null = each sample's own age; PDOF bands for the Table 9 analog.
+ablation:
+  n_samples: 200
+  seed: 2014
+  n_bootstrap: 1000
+  age_years: null
+  pdof_band_edges_deg: [-90, -30, -10, 10, 30, 90]
+
 batch_size: 50
 # Buck, occupant, restraint and solver settings of the pybullet model.
 buck_file: config/buck.yaml

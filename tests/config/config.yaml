@@ -20,3 +20,15 @@ bolt:
   force_n: 78.53981633974483
   n_samples: 20000
   seed: 2
+# Reduced phase-5 grid and ablation subset, so the end-to-end tests stay quick.
+mechanisms:
+  delta_v_kmh: [40, 60, 80]
+  pdof_deg: [-15, -45]
+  excluded_cells: [[-45, 80]]
+  ages_years: [30, 70]
+ablation:
+  n_samples: 6
+  seed: 2014
+  n_bootstrap: 200
+  age_years: null
+  pdof_band_edges_deg: [-90, -30, -10, 10, 30, 90]

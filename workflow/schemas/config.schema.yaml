@@ -43,6 +43,48 @@ properties:
         default: [0.5, 0.7]
       winsmash_factor: {type: number, exclusiveMinimum: 0, default: 0.81}
       winsmash_sd_kmh: {type: number, minimum: 0, default: 8.6}
+  mechanisms:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      delta_v_kmh:
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0}
+        default: [30, 40, 50, 60, 70, 80]
+      pdof_deg:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: -90, maximum: 90}
+        default: [-15, -25, -35, -45]
+      excluded_cells:
+        type: array
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number}
+        default: [[-15, 30], [-35, 80], [-45, 70], [-45, 80]]
+      ages_years:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        default: [30, 70]
+  ablation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_samples: {type: integer, minimum: 2, default: 200}
+      seed: {type: integer, minimum: 0, default: 2014}
+      n_bootstrap: {type: integer, minimum: 10, default: 1000}
+      age_years: {type: [number, "null"], minimum: 0, default: null}
+      pdof_band_edges_deg:
+        type: array
+        minItems: 2
+        items: {type: number}
+        default: [-90, -30, -10, 10, 30, 90]
   batch_size: {type: integer, minimum: 1}
   buck_file: {type: string, default: config/buck.yaml}
   ribcage_file: {type: string, default: config/ribcage.yaml}

@@ -4,6 +4,12 @@ Choice (documented in docs/buck.md): the simulation frame translates with the H-
 not rotate. In it the pulse is an exact uniform d'Alembert field, applied as pybullet gravity
 g - a_H(t); the yaw is a kinematic rotation of the interior about the vertical axis through the
 H-point, so no Coriolis or centrifugal terms are needed.
+
+Pulse direction (docs/buck.md): the complete boundary condition keeps the crash force fixed in
+the ground frame at the PDOF while the vehicle yaws, so in vehicle axes the pulse angle turns
+with the yaw, theta(t) = PDOF + yaw(t), as an EDR's x/y accelerations do in a yawing crash. The
+approximation of Iraeus & Lindquist 2014 (ablation b) holds one vehicle-frame angle instead
+(sample key `pulse_angle_deg`), and `vehicle_pulse_angle_deg` gives the atan(dVy/dVx) it takes.
 """
 
 from __future__ import annotations
@@ -30,21 +36,47 @@ class BuckMotion:
     ip_intrusion_m: float
     floor_intrusion_m: float
     pulse_end_s: float
+    # None: ground-fixed force at the PDOF (complete); a float: this vehicle-frame angle held
+    # constant while the vehicle yaws (the constant-angle approximation)
+    constant_angle_rad: float | None = None
 
     @property
     def n_steps(self) -> int:
         return self.t_s.size - 1
 
+    def angle_vehicle_rad(self, k: int) -> float:
+        """Pulse angle in vehicle axes at step k (PDOF sign convention, - = near side)."""
+        if self.constant_angle_rad is not None:
+            return self.constant_angle_rad
+        return self.pdof_rad + self.yaw_rad[k]
+
     def accel_buck(self, k: int) -> np.ndarray:
         """H-point acceleration in buck axes (m/s^2): rearward and to the right for near side."""
-        a = self.decel_mps2[k]
-        return np.array([-a * np.cos(self.pdof_rad), a * np.sin(self.pdof_rad), 0.0])
+        a, theta = self.decel_mps2[k], self.angle_vehicle_rad(k)
+        return np.array([-a * np.cos(theta), a * np.sin(theta), 0.0])
 
     def gravity_sim(self, k: int, g_mps2: float) -> np.ndarray:
         """Apparent gravity in the simulation frame: g - R_z(yaw) a_H."""
         c, s = np.cos(self.yaw_rad[k]), np.sin(self.yaw_rad[k])
         ax, ay, _ = self.accel_buck(k)
         return np.array([-(c * ax - s * ay), -(s * ax + c * ay), -g_mps2])
+
+    def vehicle_pulse_angle_deg(self, t_s: float) -> float:
+        """atan(dVy/dVx) of the vehicle-frame delta-V accumulated up to t_s, in degrees (PDOF
+        sign convention): the one constant angle the approximation of ablation (b) uses."""
+        dt = self.t_s[1] - self.t_s[0]
+        k = int(np.clip(round(t_s / dt), 1, self.n_steps))
+        if self.constant_angle_rad is not None:
+            theta = np.full(k + 1, self.constant_angle_rad)
+        else:
+            theta = self.pdof_rad + self.yaw_rad[: k + 1]
+        a = self.decel_mps2[: k + 1]
+        fx, fy = a * np.cos(theta), a * np.sin(theta)
+        dvx = 0.5 * float(np.sum(fx[1:] + fx[:-1])) * dt
+        dvy = 0.5 * float(np.sum(fy[1:] + fy[:-1])) * dt
+        if dvx == 0.0 and dvy == 0.0:
+            return float(np.degrees(self.angle_vehicle_rad(0)))
+        return float(np.degrees(np.arctan2(dvy, dvx)))
 
 
 def end_time_s(duration_ms: float, solver: dict) -> float:
@@ -82,6 +114,8 @@ def buck_motion(sample: dict, basis, dt_s: float, t_end_s: float, with_pulse: bo
     k_end = min(int(round(pulse_end / dt_s)), n_steps)
     crush_final = crush[k_end]
     frac = np.clip(crush / crush_final, 0.0, 1.0) if crush_final > 0.0 else np.zeros_like(crush)
+    constant = sample.get("pulse_angle_deg")
+    constant = None if constant is None or not np.isfinite(float(constant)) else float(constant)
     return BuckMotion(
         t_s=t_s,
         decel_mps2=decel,
@@ -93,6 +127,7 @@ def buck_motion(sample: dict, basis, dt_s: float, t_end_s: float, with_pulse: bo
         ip_intrusion_m=max(0.0, _required(sample, "ip_intrusion_mm")) * MM,
         floor_intrusion_m=max(0.0, _required(sample, "floor_intrusion_mm")) * MM,
         pulse_end_s=pulse_end,
+        constant_angle_rad=None if constant is None else np.radians(constant),
     )
 
 
@@ -107,3 +142,13 @@ def ip_beam(profile: dict, intrusion_m: float):
     coeffs = np.polyfit(ys, fr * intrusion_m, 2)
     slope = np.polyder(coeffs)
     return (lambda y: float(np.polyval(coeffs, y))), (lambda y: float(np.polyval(slope, y)))
+
+
+def constant_pulse_angle_deg(sample: dict, basis, solver: dict, t_s: float) -> float:
+    """The vehicle-frame angle atan(dVy/dVx) of a sample's complete boundary condition at t_s
+    (ablation b takes it at the time of peak chest load)."""
+    dt = float(solver["time_step_s"])
+    t_end = end_time_s(_required(sample, "duration_ms"), solver)
+    complete = {k: v for k, v in sample.items() if k != "pulse_angle_deg"}
+    motion = buck_motion(complete, basis, dt, max(t_end, t_s + dt))
+    return motion.vehicle_pulse_angle_deg(t_s)

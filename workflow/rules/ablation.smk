@@ -1,0 +1,1 @@
+# Phase 5 rules (ablation): filled in by the ablation rules.

@@ -1,0 +1,1 @@
+# Phase 5 rules (mechanisms): filled in by the mechanisms rules.
