@@ -17,6 +17,7 @@ and opposite reaction on the steering wheel.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
@@ -29,9 +30,9 @@ BAR = 1.0e5
 def _cap_volume(r: float, d: float) -> float:
     """Volume of a sphere of radius r below a plane at depth d (capped at the hemisphere)."""
     d_c = min(d, r)
-    vol = np.pi * d_c * d_c * (3.0 * r - d_c) / 3.0
+    vol = math.pi * d_c * d_c * (3.0 * r - d_c) / 3.0
     if d > r:
-        vol += np.pi * r * r * (d - r)
+        vol += math.pi * r * r * (d - r)
     return vol
 
 
@@ -39,7 +40,7 @@ def _gas_step(m, v_free, p_atm, rt, vent_cda, mdot_in, dt):
     p_abs = max(m * rt / max(v_free, 1e-6), p_atm)
     dp = p_abs - p_atm
     rho = p_abs / rt
-    mdot_out = vent_cda * np.sqrt(2.0 * rho * dp) if dp > 0.0 else 0.0
+    mdot_out = vent_cda * math.sqrt(2.0 * rho * dp) if dp > 0.0 else 0.0
     return max(m + (mdot_in - mdot_out) * dt, 0.0), p_abs
 
 
@@ -132,54 +133,60 @@ class Airbag:
         """Forces on the occupant spheres and the gas update for one step.
 
         spheres: list of (centre, velocity, radius) in the simulation frame; axis: unit column
-        axis towards the driver. Returns (list of force vectors, total normal force N).
+        axis towards the driver. Returns (list of force 3-lists, total normal force N). Plain
+        floats: three spheres per step, where numpy's per-call overhead would dominate.
         """
         n = len(spheres)
-        zero = [np.zeros(3)] * n
         s = self.unfolded(t)
         if s <= 0.0:
-            return zero, 0.0
+            return [[0.0, 0.0, 0.0] for _ in range(n)], 0.0
         depth = self.depth * s
-        areas, caps, pens = np.zeros(n), 0.0, np.zeros(n)
-        lat_dirs = []
+        ax, ay, az = axis[0], axis[1], axis[2]
+        hx, hy, hz = hub[0], hub[1], hub[2]
+        areas, caps = [0.0] * n, 0.0
         for i, (c, _, r) in enumerate(spheres):
-            rel = c - hub
-            along = rel @ axis
-            lateral = rel - along * axis
-            rho = np.linalg.norm(lateral)
+            rx, ry, rz = c[0] - hx, c[1] - hy, c[2] - hz
+            along = rx * ax + ry * ay + rz * az
+            lx, ly, lz = rx - along * ax, ry - along * ay, rz - along * az
+            rho = math.sqrt(lx * lx + ly * ly + lz * lz)
             d = depth + r - along
-            lat_dirs.append(lateral)
             if d <= 0.0 or along < 0.0:
                 continue
-            fade = np.clip((self.radius - rho) / self.edge + 0.5, 0.0, 1.0)
+            fade = min(1.0, max(0.0, (self.radius - rho) / self.edge + 0.5))
             if fade <= 0.0:
                 continue
             d_eff = min(d, r)
-            areas[i] = fade * np.pi * (2.0 * r * d_eff - d_eff * d_eff)
+            areas[i] = fade * math.pi * (2.0 * r * d_eff - d_eff * d_eff)
             caps += fade * _cap_volume(r, d)
-            pens[i] = d
         t_rel = t - self.t_trigger
         mdot = 0.0
         if 0.0 <= t_rel < self.t_inf:
-            mdot = self.m_inflator * np.pi / (2.0 * self.t_inf) * np.sin(np.pi * t_rel / self.t_inf)
+            mdot = (
+                self.m_inflator
+                * math.pi
+                / (2.0 * self.t_inf)
+                * math.sin(math.pi * t_rel / self.t_inf)
+            )
         v_free = max(self.volume * max(s, 1e-3) - caps, 0.2 * self.volume * max(s, 1e-3))
         self.m_gas, self.p_abs = _gas_step(
             self.m_gas, v_free, self.p_atm, self.rt, self.vent_cda, mdot, self.dt
         )
         p_gauge = self.p_abs - self.p_atm
         forces, total = [], 0.0
-        for i, (c, vel, r) in enumerate(spheres):
+        vhx, vhy, vhz = hub_vel[0], hub_vel[1], hub_vel[2]
+        for i, (_, vel, _) in enumerate(spheres):
             fn = p_gauge * areas[i]
             if fn <= 0.0:
-                forces.append(np.zeros(3))
+                forces.append([0.0, 0.0, 0.0])
                 continue
-            v_rel = vel - hub_vel
-            v_t = v_rel - (v_rel @ axis) * axis
-            speed = np.linalg.norm(v_t)
-            friction = -self.friction * fn * v_t / max(speed, self.v_slip)
-            forces.append(fn * axis + friction)
+            vx, vy, vz = vel[0] - vhx, vel[1] - vhy, vel[2] - vhz
+            v_n = vx * ax + vy * ay + vz * az
+            tx, ty, tz = vx - v_n * ax, vy - v_n * ay, vz - v_n * az
+            speed = math.sqrt(tx * tx + ty * ty + tz * tz)
+            mu = -self.friction * fn / max(speed, self.v_slip)
+            forces.append([fn * ax + mu * tx, fn * ay + mu * ty, fn * az + mu * tz])
             total += fn
-        if total > 0.0 and not np.isfinite(self.first_contact_s):
+        if total > 0.0 and not math.isfinite(self.first_contact_s):
             self.first_contact_s = t
         return forces, total
 

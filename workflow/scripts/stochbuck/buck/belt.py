@@ -58,6 +58,11 @@ class Belt:
         nodes.append((FIXED, fixed["outboard_anchor_mm"]))
         self.kinds = [k for k, _ in nodes]
         self.local = [p for _, p in nodes]
+        # per-kind index and local-point arrays: node positions as three batched transforms
+        for kind in (FIXED, THORAX, PELVIS):
+            idx = [i for i, k in enumerate(self.kinds) if k == kind]
+            setattr(self, f"_{kind}_idx", idx)
+            setattr(self, f"_{kind}_local", np.array([self.local[i] for i in idx]).reshape(-1, 3))
         self.n_seg = len(nodes) - 1
         self.i_buckle = self.kinds.index(FIXED, 2)
         self.i_shoulder = 1  # segment D-ring -> first shoulder point (upper shoulder belt)
@@ -83,19 +88,16 @@ class Belt:
         self.payout = 0.0
         self.payout_min = 0.0
         self.reeled = 0.0
-        self.tension = np.zeros(self.n_seg)
+        self.tension = [0.0] * self.n_seg
         self.locked = False
 
     # ---- geometry ----
     def node_positions(self, frame, thorax_pose, pelvis_pose) -> np.ndarray:
         out = np.empty((len(self.kinds), 3))
-        for i, (kind, p) in enumerate(zip(self.kinds, self.local)):
-            if kind == FIXED:
-                out[i] = frame.to_sim(p)
-            elif kind == THORAX:
-                out[i] = thorax_pose[0] + thorax_pose[1] @ p
-            else:
-                out[i] = pelvis_pose[0] + pelvis_pose[1] @ p
+        fixed = self._fixed_idx
+        out[fixed] = (self._fixed_local - frame.axis) @ frame.rz.T + frame.axis
+        out[self._thorax_idx] = thorax_pose[0] + self._thorax_local @ thorax_pose[1].T
+        out[self._pelvis_idx] = pelvis_pose[0] + self._pelvis_local @ pelvis_pose[1].T
         return out
 
     @staticmethod
@@ -108,8 +110,8 @@ class Belt:
         """Snug belt on the settled occupant: every segment at the comfort tension."""
         length, _ = self._lengths(nodes)
         length[0] += self.spool_extra
-        self.u = length / (1.0 + self.comfort / self.ea)
-        self.strain_prev = length / self.u - 1.0
+        self.u = (length / (1.0 + self.comfort / self.ea)).tolist()
+        self.strain_prev = (length / np.asarray(self.u) - 1.0).tolist()
 
     # ---- spool ----
     def _spool_limit(self) -> float:
@@ -150,26 +152,37 @@ class Belt:
 
     # ---- one step ----
     def step(self, t: float, dt: float, nodes: np.ndarray):
-        """Update the webbing; returns the force on each node (n_nodes, 3)."""
-        length, unit = self._lengths(nodes)
+        """Update the webbing; returns the force on each node (n_nodes, 3).
+
+        Plain floats instead of numpy: ~10 segments per step, where numpy's per-call overhead
+        would cost more than the arithmetic.
+        """
+        pts = nodes.tolist()
+        n_seg = self.n_seg
+        length, unit = [0.0] * n_seg, [None] * n_seg
+        for i in range(n_seg):
+            a, b = pts[i], pts[i + 1]
+            dx, dy, dz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+            seg = math.sqrt(dx * dx + dy * dy + dz * dz)
+            length[i] = seg
+            unit[i] = (dx / seg, dy / seg, dz / seg)
         length[0] += self.spool_extra
         u = self.u
         ea = self.ea
-
-        def tension(i):
-            s = length[i] - u[i]
-            return ea * s / u[i] if s > 0.0 else 0.0
-
-        self._spool(t, tension(0), ea / u[0])
-        cos_wrap = -np.einsum("ij,ij->i", unit[:-1], unit[1:])  # -d_prev . d_next at node j+1
-        capstan = [
-            math.exp(m * (math.pi - math.acos(max(-1.0, min(1.0, cw)))))
-            for m, cw in zip(self.mu, cos_wrap)
-        ]
+        s0 = length[0] - u[0]
+        self._spool(t, ea * s0 / u[0] if s0 > 0.0 else 0.0, ea / u[0])
+        capstan = []
+        for j, m in enumerate(self.mu):
+            a, b = unit[j], unit[j + 1]
+            cw = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])  # -d_prev . d_next at node j+1
+            capstan.append(math.exp(m * (math.pi - math.acos(max(-1.0, min(1.0, cw))))))
         for _ in range(3):
-            for j in range(self.n_seg - 1):
-                ta, tb = tension(j), tension(j + 1)
-                ka, kb = ea / u[j], ea / u[j + 1]
+            for j in range(n_seg - 1):
+                ua, ub = u[j], u[j + 1]
+                sa, sb = length[j] - ua, length[j + 1] - ub
+                ta = ea * sa / ua if sa > 0.0 else 0.0
+                tb = ea * sb / ub if sb > 0.0 else 0.0
+                ka, kb = ea / ua, ea / ub
                 e = capstan[j]
                 if ta > e * tb:  # webbing slides into segment j
                     d = (ta - e * tb) / (ka + e * kb)
@@ -177,24 +190,35 @@ class Belt:
                     d = -(tb - e * ta) / (kb + e * ka)
                 else:
                     continue
-                d = max(-0.5 * u[j], min(0.5 * u[j + 1], d))
-                u[j] += d
-                u[j + 1] -= d
-        stretch = length - u
-        strain = stretch / u
-        # damping on the material strain rate (webbing sliding through a ring is not strain)
-        rate = (strain - self.strain_prev) / dt
-        self.strain_prev = strain
-        t_el = np.where(stretch > 0.0, ea * strain, 0.0)
-        damp = np.where(stretch > 0.0, ea * self.tau * rate, 0.0)
-        # the spool segment's force is set by the retractor law; elsewhere damping is bounded
-        # by the elastic force so that a sudden slip cannot produce a force spike
-        damp[0] = 0.0
-        damp = np.clip(damp, -t_el, 0.5 * t_el)
-        self.tension = np.maximum(t_el + damp, 0.0)
-        forces = np.zeros_like(nodes)
-        forces[:-1] += self.tension[:, None] * unit
-        forces[1:] -= self.tension[:, None] * unit
+                d = max(-0.5 * ua, min(0.5 * ub, d))
+                u[j] = ua + d
+                u[j + 1] = ub - d
+        tension = [0.0] * n_seg
+        inv_dt = 1.0 / dt
+        for i in range(n_seg):
+            stretch = length[i] - u[i]
+            strain = stretch / u[i]
+            rate = (strain - self.strain_prev[i]) * inv_dt
+            self.strain_prev[i] = strain
+            if stretch <= 0.0:
+                continue
+            t_el = ea * strain
+            # damping on the material strain rate (webbing sliding through a ring is not
+            # strain); the spool segment's force is set by the retractor law; elsewhere
+            # damping is bounded by the elastic force so a sudden slip cannot spike the force
+            damp = 0.0 if i == 0 else max(-t_el, min(0.5 * t_el, ea * self.tau * rate))
+            tension[i] = max(t_el + damp, 0.0)
+        self.tension = tension
+        forces = [[0.0, 0.0, 0.0] for _ in range(n_seg + 1)]
+        for i in range(n_seg):
+            f, d = tension[i], unit[i]
+            fa, fb = forces[i], forces[i + 1]
+            fa[0] += f * d[0]
+            fa[1] += f * d[1]
+            fa[2] += f * d[2]
+            fb[0] -= f * d[0]
+            fb[1] -= f * d[1]
+            fb[2] -= f * d[2]
         return forces
 
     @property

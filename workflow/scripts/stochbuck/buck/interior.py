@@ -8,11 +8,12 @@ Compliant parts use pybullet's contact stiffness/damping (force ~ k x penetratio
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .world import KN, MM, cross, quat_from_matrix, rot_y, rot_z
+from .world import KN, MM, quat_from_matrix, rot_y, rot_z
 
 
 @dataclass
@@ -240,6 +241,18 @@ class Interior:
                 kw["contactDamping"] = part.damping_ns_per_m
             client.changeDynamics(part.body, -1, **kw)
         self.by_name = {p.name: p for p in parts}
+        # (body, centre, quaternion, rearward shift and z-turn at full crush) per part
+        self._kinematic = []
+        for part in parts:
+            shift, turn = 0.0, 0.0
+            if part.intrusion == "ip":
+                shift, turn = self.ip_u(part.centre[1]), self.ip_slope(part.centre[1])
+            elif part.intrusion == "floor":
+                shift = floor_intrusion_m
+            self._kinematic.append(
+                (part.body, tuple(map(float, part.centre)), quat_from_matrix(part.rot),
+                 float(shift), float(turn))
+            )  # fmt: skip
         self.has_intrusion = self.ip_u(0.0) != 0.0 or floor_intrusion_m != 0.0
 
     def body(self, name: str) -> int:
@@ -257,12 +270,31 @@ class Interior:
         return part.centre, part.rot
 
     def update(self, frame, yaw_rate: float, frac: float) -> None:
-        c = self.client
-        omega = np.array([0.0, 0.0, yaw_rate])
-        for part in self.parts:
-            centre, rot = self.part_pose(part, frac)
-            pos = frame.to_sim(centre)
-            c.resetBasePositionAndOrientation(
-                part.body, pos.tolist(), quat_from_matrix(frame.rz @ rot)
+        """Pose and velocity of every part at the frame's yaw and crush fraction frac.
+
+        Same transform as part_pose + frame.to_sim, in plain floats with precomputed per-part
+        intrusion (the step loop calls this every few steps for a dozen parts).
+        """
+        reset_pose, reset_vel = (
+            self.client.resetBasePositionAndOrientation,
+            self.client.resetBaseVelocity,
+        )
+        ax, ay = float(frame.axis[0]), float(frame.axis[1])
+        yaw = frame.yaw
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        for body, (cx, cyy, cz), (qx, qy, qz, qw), shift_m, turn_rad in self._kinematic:
+            bx = cx - frac * shift_m - ax
+            by = cyy - ay
+            px, py = cy * bx - sy * by + ax, sy * bx + cy * by + ay
+            half = 0.5 * (yaw + frac * turn_rad)  # z-rotation composed before the part's own
+            hz, hw = math.sin(half), math.cos(half)
+            quat = (
+                hw * qx - hz * qy,
+                hw * qy + hz * qx,
+                hw * qz + hz * qw,
+                hw * qw - hz * qz,
             )
-            c.resetBaseVelocity(part.body, cross(omega, pos - frame.axis).tolist(), omega.tolist())
+            reset_pose(body, (px, py, cz), quat)
+            reset_vel(
+                body, (-yaw_rate * (py - ay), yaw_rate * (px - ax), 0.0), (0.0, 0.0, yaw_rate)
+            )

@@ -418,6 +418,9 @@ class Occupant:
         self.k_rev, self.c_rev, self.r_rev = table(self.revolute, 1)
         self.limit_factor = factor
         self.order = self.spherical + self.revolute
+        self._k_flat = np.concatenate((self.k_sph.ravel(), self.k_rev.ravel()))
+        self._c_flat = np.concatenate((self.c_sph.ravel(), self.c_rev.ravel()))
+        self._r_flat = np.concatenate((self.r_sph.ravel(), self.r_rev.ravel()))
 
     def _free_joints(self) -> None:
         """Switch off pybullet's default joint motors so only our torques act."""
@@ -439,28 +442,24 @@ class Occupant:
         return -k * q - (self.limit_factor - 1.0) * k * excess
 
     def apply_joint_torques(self) -> None:
+        # one flat vector of generalised coordinates (3 per spherical joint, then 1 per
+        # revolute joint) so the spring law is a handful of numpy calls per step
         c = self.client
         states = c.getJointStatesMultiDof(self.body, self.order)
         ns = len(self.spherical)
         quat = np.array([s[0] for s in states[:ns]])
-        omega = np.array([s[1] for s in states[:ns]])
-        vec, w = quat[:, :3], quat[:, 3:4]
+        vec, w = quat[:, :3], quat[:, 3]
         # rotation vector of the joint quaternion (w >= 0 branch)
         sgn = np.where(w < 0.0, -1.0, 1.0)
-        vec, w = vec * sgn, w * sgn
-        norm = np.linalg.norm(vec, axis=1, keepdims=True)
-        angle = 2.0 * np.arctan2(norm, w)
-        rotvec = np.where(norm > 1e-12, vec * angle / np.maximum(norm, 1e-12), 2.0 * vec)
-        tau_s = self._soft(rotvec, self.k_sph, self.r_sph) - self.c_sph * omega
-        q_r = np.array([s[0][0] for s in states[ns:]])[:, None]
-        qd_r = np.array([s[1][0] for s in states[ns:]])[:, None]
-        tau_r = self._soft(q_r, self.k_rev, self.r_rev) - self.c_rev * qd_r
-        c.setJointMotorControlMultiDofArray(
-            self.body,
-            self.order,
-            c.TORQUE_CONTROL,
-            forces=tau_s.tolist() + tau_r.tolist(),
-        )
+        norm = np.sqrt(np.einsum("ij,ij->i", vec, vec))
+        angle = 2.0 * np.arctan2(norm, w * sgn)
+        scale = np.where(norm > 1e-12, angle / np.maximum(norm, 1e-12), 2.0) * sgn
+        q = np.concatenate(((vec * scale[:, None]).ravel(), [s[0][0] for s in states[ns:]]))
+        qd = np.array([v for s in states[:ns] for v in s[1]] + [s[1][0] for s in states[ns:]])
+        tau = self._soft(q, self._k_flat, self._r_flat) - self._c_flat * qd
+        t = tau.tolist()
+        forces = [t[3 * i : 3 * i + 3] for i in range(ns)] + [[v] for v in t[3 * ns :]]
+        c.setJointMotorControlMultiDofArray(self.body, self.order, c.TORQUE_CONTROL, forces=forces)
 
     # ---- state access ----
     def link(self, name: str) -> int:

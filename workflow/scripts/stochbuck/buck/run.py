@@ -352,6 +352,20 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     side_bodies = [interior.body(n) for n in Interior.SIDE_STRUCTURE]
     bolster = interior.body("knee_bolster")
     torso_links = {occ.link("thorax"), occ.link("abdomen")}
+    belt_body_nodes = [(i, link_thorax if kind == "thorax" else -1) for i, kind in belt.body_nodes]
+    apply_force, world_frame = client.applyExternalForce, client.WORLD_FRAME
+
+    def sphere_states(ls, thorax_pose):
+        """(centre, velocity, radius) of each airbag contact sphere in the simulation frame."""
+        out = []
+        for link, centre, radius in sphere_spec:
+            state = ls[0] if link == link_thorax else ls[1]
+            r_l = thorax_pose[1] if link == link_thorax else matrix_from_quat(state[1])
+            offset = r_l @ centre
+            c = np.asarray(state[0]) + offset
+            v = np.asarray(state[6]) + cross(state[7], offset)
+            out.append((c, v, radius))
+        return out
 
     def thorax_and_pelvis():
         ls = client.getLinkStates(occ.body, [link_thorax, link_head], computeLinkVelocity=1)
@@ -412,39 +426,24 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
             thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
             nodes = belt.node_positions(frame, thorax_pose, pelvis_pose)
             forces = belt.step(t, dt, nodes)
-            belt_pts, belt_f = [], []
-            for i, kind in belt.body_nodes:
-                link = link_thorax if kind == "thorax" else -1
-                client.applyExternalForce(
-                    occ.body, link, forces[i].tolist(), nodes[i].tolist(), client.WORLD_FRAME
-                )
-                if kind == "thorax":
-                    belt_pts.append(nodes[i])
-                    belt_f.append(forces[i])
+            node_list = nodes.tolist()
+            for i, link in belt_body_nodes:
+                apply_force(occ.body, link, forces[i], node_list[i], world_frame)
             hub, st_rot, hub_vel = st.hub_state()
             axis = st_rot[:, 2]
+            bag_on = airbag.unfolded(t) > 0.0
             spheres = []
-            for link, centre, radius in sphere_spec:
-                state = ls[0] if link == link_thorax else ls[1]
-                r_l = thorax_pose[1] if link == link_thorax else matrix_from_quat(state[1])
-                offset = r_l @ centre
-                c = np.asarray(state[0]) + offset
-                v = np.asarray(state[6]) + cross(state[7], offset)
-                spheres.append((c, v, radius))
-            bag_forces, bag_total = airbag.contact(t, hub, axis, hub_vel, spheres)
-            bag_pts, bag_f = [], []
-            for (link, _, radius), (c, _, _), f in zip(sphere_spec, spheres, bag_forces):
-                if f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0:
-                    point = c - radius * axis
-                    client.applyExternalForce(
-                        occ.body, link, f.tolist(), point.tolist(), client.WORLD_FRAME
-                    )
-                    client.applyExternalForce(
-                        st.body, 1, (-f).tolist(), hub.tolist(), client.WORLD_FRAME
-                    )
-                if link == link_thorax:
-                    bag_pts.append(c - radius * axis)
-                    bag_f.append(f)
+            if bag_on:  # before the trigger the bag has no face to touch
+                spheres = sphere_states(ls, thorax_pose)
+                bag_forces, bag_total = airbag.contact(t, hub, axis, hub_vel, spheres)
+                hub_list = hub.tolist()
+                for (link, _, radius), (c, _, _), f in zip(sphere_spec, spheres, bag_forces):
+                    if f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0:
+                        point = (c - radius * axis).tolist()
+                        apply_force(occ.body, link, f, point, world_frame)
+                        apply_force(st.body, 1, [-f[0], -f[1], -f[2]], hub_list, world_frame)
+            else:
+                bag_forces, bag_total = [[0.0, 0.0, 0.0]] * len(sphere_spec), 0.0
             client.stepSimulation()
 
             if k % n_mon == 0:
@@ -485,6 +484,16 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                     raise NumericalFailure(f"blow-up (link speed {max(speeds):.0f} m/s)")
 
             if k % n_rec == 0:
+                belt_pts = [nodes[i] for i, link in belt_body_nodes if link == link_thorax]
+                belt_f = [
+                    np.asarray(forces[i]) for i, link in belt_body_nodes if link == link_thorax
+                ]
+                bag_pts, bag_f = [], []
+                spheres = spheres or sphere_states(ls, thorax_pose)
+                for (link, _, radius), sphere, f in zip(sphere_spec, spheres, bag_forces):
+                    if link == link_thorax:
+                        bag_pts.append(sphere[0] - radius * axis)
+                        bag_f.append(np.asarray(f))
                 rz_t = frame.rz.T
                 to_buck = frame.to_buck
                 chest_total = np.sum(belt_f, axis=0) + np.sum(bag_f, axis=0)

@@ -78,13 +78,27 @@ def vec_mm(values, where: str) -> np.ndarray:
     return arr * MM
 
 
-def new_client() -> BulletClient:
+class Client(BulletClient):
+    """BulletClient that binds each pybullet function to its client id once.
+
+    BulletClient builds a new functools.partial on every attribute access; the step loop makes
+    ~25 such calls per step, which cost about a tenth of a sample's run time.
+    """
+
+    def __getattr__(self, name):
+        attribute = super().__getattr__(name)
+        if name != "disconnect":  # disconnect must keep resetting the client id
+            self.__dict__[name] = attribute  # later lookups skip __getattr__
+        return attribute
+
+
+def new_client() -> Client:
     """A DIRECT (no screen) client; one per process, reused across the samples of a batch."""
     with _stdout_to_stderr():
-        return BulletClient(connection_mode=pybullet.DIRECT)
+        return Client(connection_mode=pybullet.DIRECT)
 
 
-def configure_engine(client: BulletClient, solver: dict) -> None:
+def configure_engine(client: Client, solver: dict) -> None:
     client.setPhysicsEngineParameter(
         fixedTimeStep=float(solver["time_step_s"]),
         numSolverIterations=int(solver["solver_iterations"]),
@@ -149,9 +163,12 @@ class YawFrame:
     def __init__(self, axis_xy_m):
         self.axis = np.array([axis_xy_m[0], axis_xy_m[1], 0.0])
         self.rz = np.eye(3)
+        self.yaw = 0.0
 
     def set_yaw(self, yaw_rad: float) -> None:
-        self.rz = rot_z(yaw_rad)
+        if yaw_rad != self.yaw:
+            self.rz = rot_z(yaw_rad)
+            self.yaw = float(yaw_rad)
 
     def to_sim(self, p_buck):
         return self.rz @ (np.asarray(p_buck) - self.axis) + self.axis
