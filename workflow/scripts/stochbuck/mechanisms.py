@@ -146,8 +146,7 @@ def run_doe(
     rows = []
     for i, cell in enumerate(grid.itertuples(index=False)):
         dv, pdof = float(cell.delta_v_kmh), float(cell.pdof_deg)
-        sample = nominal_sample(catalogue, {"delta_v_kmh": dv, "pdof_deg": pdof})
-        sample["sample"] = i
+        sample = cell_sample(catalogue, dv, pdof, sample_id=i)
         result = run_sample(sample, buck_config, basis, client=client, rib_cage=rib_cage)
         row = dict(result.peaks)
         row.update(delta_v_kmh=dv, pdof_deg=pdof, side_share_ii=np.nan, mechanism="",
@@ -168,11 +167,28 @@ def run_doe(
             progress(row)
     peaks = pd.DataFrame(rows)
     peaks["side_structure_contact"] = peaks["side_structure_contact"].astype(bool)
+    return peaks, doe_table(peaks, ages, fit)
+
+
+def cell_sample(catalogue: dict, delta_v_kmh: float, pdof_deg: float, sample_id: int = 0) -> dict:
+    """The sample a DOE cell runs: every parameter nominal except delta-V and PDOF."""
+    sample = nominal_sample(
+        catalogue, {"delta_v_kmh": float(delta_v_kmh), "pdof_deg": float(pdof_deg)}
+    )
+    sample["sample"] = int(sample_id)
+    return sample
+
+
+def doe_table(peaks: pd.DataFrame, ages: Sequence[float], fit: risk.WeibullFit) -> pd.DataFrame:
+    """The doe table (DOE_COLUMNS, one row per cell and age) from a DOE peaks table.
+
+    Rows sorted by age, PDOF (-15 first) and delta-V; failed runs keep NaN risks.
+    """
     table = risk.risk_table(peaks, ages, fit)
     cells = peaks[["sample", "delta_v_kmh", "pdof_deg", "mechanism"]]
     doe = table.merge(cells, on="sample", how="left")[DOE_COLUMNS]
     doe = doe.sort_values(["age_years", "pdof_deg", "delta_v_kmh"], ascending=[True, False, True])
-    return peaks, doe.reset_index(drop=True)
+    return doe.reset_index(drop=True)
 
 
 def dv50_by_pdof(doe: pd.DataFrame, age: float, column: str = "p_ais3") -> pd.Series:
@@ -279,3 +295,189 @@ def plot_heatmap(doe: pd.DataFrame, path, age: float = 30.0, value: str = "p_ais
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+# ---- the `mechanisms` workflow target (rules/mechanisms.smk) --------------------------------
+
+
+def grid_from_config(settings: dict) -> pd.DataFrame:
+    """The DOE grid of config["mechanisms"] (delta_v_kmh, pdof_deg, excluded_cells)."""
+    excluded = [(float(p), float(v)) for p, v in settings.get("excluded_cells") or []]
+    return doe_grid(
+        [float(v) for v in settings["delta_v_kmh"]],
+        [float(p) for p in settings["pdof_deg"]],
+        excluded,
+    )
+
+
+def combine_rows(parts: Iterable[pd.DataFrame], grid: pd.DataFrame) -> pd.DataFrame:
+    """Per-PDOF-row DOE peaks -> one peaks table in grid order, `sample` renumbered 0..n-1.
+
+    Every run starts from the same settled state in its own world, so a cell's peaks do not
+    depend on which job (or which position in it) ran it; only the sample number does, and
+    that is reassigned here from the grid. The parts must hold each grid cell exactly once.
+    """
+    peaks = pd.concat(list(parts), ignore_index=True)
+    key = list(zip(peaks["pdof_deg"].astype(float), peaks["delta_v_kmh"].astype(float)))
+    wanted = list(zip(grid["pdof_deg"].astype(float), grid["delta_v_kmh"].astype(float)))
+    if len(set(key)) != len(key):
+        raise ValueError("DOE rows hold a cell more than once")
+    if set(key) != set(wanted):
+        missing = sorted(set(wanted) - set(key))
+        extra = sorted(set(key) - set(wanted))
+        raise ValueError(f"DOE rows do not match the grid: missing {missing}, extra {extra}")
+    position = {cell: i for i, cell in enumerate(wanted)}
+    peaks = peaks.iloc[np.argsort([position[c] for c in key], kind="stable")]
+    peaks = peaks.reset_index(drop=True)
+    peaks["sample"] = np.arange(len(peaks))
+    peaks["side_structure_contact"] = peaks["side_structure_contact"].astype(bool)
+    return peaks
+
+
+def published_comparison(doe: pd.DataFrame, age: float = 30.0) -> pd.DataFrame:
+    """The published cells the grid covers: pdof_deg, delta_v_kmh, model_p_ais3,
+    published_p_ais3, difference (model - published), PDOF-major as published."""
+    model = doe[np.isclose(doe["age_years"], age)].set_index(["pdof_deg", "delta_v_kmh"])
+    rows = []
+    for (pdof, dv), published in PUBLISHED_AIS3_AGE30.items():
+        if (pdof, dv) in model.index:
+            value = float(model.loc[(pdof, dv), "p_ais3"])
+            rows.append({"pdof_deg": pdof, "delta_v_kmh": dv, "model_p_ais3": value,
+                         "published_p_ais3": published, "difference": value - published})  # fmt: skip
+    columns = ["pdof_deg", "delta_v_kmh", "model_p_ais3", "published_p_ais3", "difference"]
+    return pd.DataFrame(rows, columns=columns)
+
+
+def rmse_covered(comparison: pd.DataFrame) -> float:
+    """RMSE over the compared cells (published_comparison); NaN without cells or if any model
+    value is not finite (a failed run must not shrink the error by leaving the comparison)."""
+    diff = comparison["difference"].to_numpy(float)
+    if not diff.size or not np.all(np.isfinite(diff)):
+        return float("nan")
+    return float(np.sqrt(np.mean(np.square(diff))))
+
+
+def dv50_table(doe: pd.DataFrame, ages: Sequence[float]) -> pd.DataFrame:
+    """Delta-V at 50 % AIS3+ risk per PDOF and age (dv50_by_pdof), with a note where the row
+    does not cross 0.5 inside the grid and, at age 30, the published range beside it."""
+    rows = []
+    for age in ages:
+        dv50 = dv50_by_pdof(doe, float(age))
+        layout = layout_table(doe, "p_ais3", float(age))
+        for pdof, value in dv50.items():
+            row = layout.loc[pdof].dropna()
+            if np.isfinite(value):
+                note = ""
+            elif len(row) and row.iloc[0] >= 0.5:
+                note = f"at or above 0.5 already at {row.index[0]:g} km/h"
+            else:
+                note = "below 0.5 over the grid"
+            low, high = PUBLISHED_DV50_KMH.get(float(pdof), (np.nan, np.nan))
+            if not np.isclose(float(age), 30.0):
+                low = high = np.nan
+            rows.append({"pdof_deg": float(pdof), "age_years": float(age), "dv50_kmh": value,
+                         "note": note, "published_dv50_low_kmh": low,
+                         "published_dv50_high_kmh": high})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def expected_nfr_at(peaks: pd.DataFrame, fit: risk.WeibullFit, age: float) -> pd.Series:
+    """Expected number of fractured ribs per run at one age (NaN for failed runs)."""
+    table = risk.risk_table(peaks, [age], fit)
+    return pd.Series(table["expected_nfr"].to_numpy(float), index=peaks.index)
+
+
+def pick_cases(peaks: pd.DataFrame, fit: risk.WeibullFit) -> dict[str, pd.Series | None]:
+    """The illustrative run of mechanism I and of mechanism II: among the "ok" runs of each
+    class, the one with the highest expected NFR at MECHANISM_AGE_YEARS (the first in grid
+    order on a tie); None where the grid has no run of that class."""
+    nfr = expected_nfr_at(peaks, fit, MECHANISM_AGE_YEARS)
+    cases: dict[str, pd.Series | None] = {}
+    for label in ("I", "II"):
+        mask = (peaks["status"] == "ok") & (peaks["mechanism"] == label) & nfr.notna()
+        if not mask.any():
+            cases[label] = None
+            continue
+        index = nfr[mask].idxmax()
+        case = peaks.loc[index].copy()
+        case["expected_nfr_age30"] = float(nfr[index])
+        cases[label] = case
+    return cases
+
+
+def rmse_ok_cells(comparison: pd.DataFrame) -> tuple[float, int]:
+    """(RMSE, number of cells) over the compared cells whose run succeeded: a labelled
+    supplement to rmse_covered when a run failed, never a replacement for it."""
+    diff = comparison["difference"].to_numpy(float)
+    diff = diff[np.isfinite(diff)]
+    if not diff.size:
+        return float("nan"), 0
+    return float(np.sqrt(np.mean(np.square(diff)))), int(diff.size)
+
+
+FAILED_LABEL = "failed"
+
+
+def mark_failed(table: pd.DataFrame, doe: pd.DataFrame, age: float) -> pd.DataFrame:
+    """A layout table with the cells whose run failed (in the grid, NaN risk) set to "failed",
+    so they do not read as cells not run."""
+    sub = doe[np.isclose(doe["age_years"], age) & doe["p_ais3"].isna()]
+    out = table.astype(object)
+    for row in sub.itertuples(index=False):
+        out.loc[row.pdof_deg, row.delta_v_kmh] = FAILED_LABEL
+    return out
+
+
+def age_tables_markdown(
+    doe: pd.DataFrame, age: float, comparison: pd.DataFrame | None = None
+) -> str:
+    """Tables 11-13 analog for one age as markdown: AIS3+, AIS2+, expected NFR and mechanism per
+    cell; with `comparison` (published_comparison) also the published 30-year-old table, the
+    model minus published and the RMSE over the cells compared. Cells whose run failed read
+    "failed"; blank cells were not run."""
+
+    def table(value: str) -> str:
+        return markdown_table(mark_failed(layout_table(doe, value, age), doe, age))
+
+    out = [f"# Phase 5 DOE: near-side oblique crashes, {age:g}-year-old occupant\n\n",
+           "Nominal parameters in every cell; PDOF rows x delta-V (km/h) columns, blank = cell "
+           f"not run, {FAILED_LABEL} = the run did not finish (status in doe_peaks.parquet). "
+           "Mechanism: I = belt and airbag, II = side structure, I+II = both (attributed at age "
+           f"{MECHANISM_AGE_YEARS:g}, so the same at every age).\n\n",
+           "## AIS3+ risk\n\n", table("p_ais3"), "\n## AIS2+ risk\n\n", table("p_ais2"),
+           "\n## Expected number of fractured ribs\n\n", table("expected_nfr"),
+           "\n## Mechanism\n\n", table("mechanism")]  # fmt: skip
+    if comparison is not None:
+        out += ["\n## Published AIS3+ risk, 30-year-old (Iraeus 2015)\n\n",
+                markdown_table(published_table())]  # fmt: skip
+        if len(comparison):
+            diff = comparison.pivot(index="pdof_deg", columns="delta_v_kmh", values="difference")
+            diff = diff.sort_index(ascending=False).sort_index(axis=1).astype(object)
+            for row in comparison[comparison["difference"].isna()].itertuples(index=False):
+                diff.loc[row.pdof_deg, row.delta_v_kmh] = FAILED_LABEL
+            rmse = rmse_covered(comparison)
+            n = len(comparison)
+            out += ["\n## Model minus published\n\n", markdown_table(diff),
+                    f"\nRMSE over the {n} of {len(PUBLISHED_AIS3_AGE30)} published cells this "
+                    "grid covers: "]  # fmt: skip
+            if np.isfinite(rmse):
+                out.append(f"{rmse:.3f}\n")
+            else:
+                ok_rmse, n_ok = rmse_ok_cells(comparison)
+                ok_text = f"{ok_rmse:.3f}" if n_ok else "n/a"
+                out.append(f"n/a ({n - n_ok} compared run(s) failed); over the {n_ok} cells "
+                           f"whose run finished: {ok_text}\n")  # fmt: skip
+        else:
+            out.append("\nThe grid covers none of the published cells: no RMSE.\n")
+    return "".join(out)
+
+
+def snapshot_case(case, catalogue: dict, buck_config: dict, basis, path) -> float | None:
+    """Render a DOE run at its peak chest load (as `stochbuck run-case --image`): rerun the
+    cell's nominal sample up to peak_chest_load_ms and save the TinyRenderer PNG at `path`.
+    Returns the time rendered (s), None when the run had no peak time (rendered at its end)."""
+    t_peak = float(case["peak_chest_load_ms"])
+    stop = t_peak * 1e-3 if np.isfinite(t_peak) else None
+    sample = cell_sample(catalogue, case["delta_v_kmh"], case["pdof_deg"], int(case["sample"]))
+    run_sample(sample, buck_config, basis, stop_at_s=stop, image_path=str(path))
+    return stop
