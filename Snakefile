@@ -42,11 +42,14 @@ rule validate:
         rules.risk.output,
         rules.rib_probability_figure.output,
         rules.validation_summary.output,
+        rules.mechanisms.input,
         rules.fit_field.output if config["field_data"]["nass_dir"] else [],
         rules.fit_edr_bias.output if config["field_data"]["edr_matched_file"] else [],
 
 
 rule all:
+    """validate plus the boundary-condition ablation (reruns a subset of the population)."""
     default_target: True
     input:
         rules.validate.input,
+        rules.ablation.input,

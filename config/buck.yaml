@@ -8,14 +8,15 @@
 pulse_basis_file: resources/pulse_basis_lumped_mass.csv
 
 solver:
-  time_step_s: 1.0e-4            # chosen: stable with the stiffest contacts (rim, door) below
+  time_step_s: 2.0e-4            # chosen: converged (24 LHS samples vs 0.1 ms: head excursion
+                                 # within 1.7 mm, belt force 0.16 kN, peak rib strain median 0.8 %)
   solver_iterations: 30          # chosen: sequential-impulse iterations per step
   settle_time_s: 0.30            # chosen: occupant settles under gravity before the pulse
   post_pulse_time_s: 0.03        # chosen: simulate 30 ms past the pulse end ...
   min_end_time_s: 0.14           # ... but at least 140 ms (peak chest load ~ 60-120 ms) ...
   max_end_time_s: 0.20           # ... and at most 200 ms
-  interior_update_interval_steps: 5   # chosen: kinematic interior pose refreshed every 0.5 ms
-  monitor_interval_steps: 5      # contact queries and failure checks every 0.5 ms
+  interior_update_interval_steps: 2   # chosen: kinematic interior pose refreshed every 0.4 ms
+  monitor_interval_steps: 2      # contact queries and failure checks every 0.4 ms
   record_interval_s: 1.0e-3      # time histories stored at 1 ms
   max_penetration_mm: 80.0       # chosen: deeper contact = numerical failure
   max_speed_mps: 60.0            # chosen: any link faster than this relative to the buck = blow-up
@@ -217,8 +218,13 @@ occupant:
   # Chosen: passive values of the order of published cadaver/volunteer data, no muscle tone.
   limit_stiffness_factor: 20.0
   joints:
-    lumbar: {stiffness: [150.0, 150.0, 80.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.3]}
-    thoracic: {stiffness: [200.0, 200.0, 100.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.3]}
+    # Axial twist (third value) calibrated (docs/calibration.md): range allowed 0.05-0.3 rad,
+    # final 0.1 rad (White & Panjabi: L1-S1 axial rotation ~2 deg per level, ~+-5 deg in all;
+    # the thoracic joint stands for the lower thoracic levels, ~2 deg each, the upper thoracic
+    # twist is inside the rigid thorax); stiffness allowed 80-300 Nm/rad, final 300 (was 0.3 rad
+    # and 80/100 Nm/rad, which let the thorax turn 75-90 deg inboard in a -15 deg crash).
+    lumbar: {stiffness: [150.0, 150.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.1]}
+    thoracic: {stiffness: [200.0, 200.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.1]}
     lower_neck: {stiffness: [30.0, 30.0, 15.0], damping: [1.0, 1.0, 0.5], range: [0.5, 0.6, 0.6]}
     upper_neck: {stiffness: [20.0, 20.0, 10.0], damping: [0.8, 0.8, 0.4], range: [0.4, 0.5, 0.6]}
     shoulder: {stiffness: [10.0, 10.0, 10.0], damping: [0.5, 0.5, 0.5], range: [1.2, 1.5, 1.0]}

@@ -53,6 +53,7 @@ rule ablation_batch:
         "ablation"
     params:
         batch_size=ABLATION_BATCH_SIZE,
+        physics_code=PHYSICS_CODE,
     script:
         "../scripts/ablation_batch.py"
 

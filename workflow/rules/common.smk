@@ -1,3 +1,4 @@
+import hashlib
 from pathlib import Path
 
 # Shared helpers for the rules: paths and which optional inputs a phase needs.
@@ -54,3 +55,19 @@ def yaw_histories_input(wildcards):
             "delta_v_kmh)"
         )
     return path
+
+
+def source_hash(*subpackages):
+    """Hash of the domain code a simulation runs (stochbuck.buck, stochbuck.ribcage): passed as a
+    rule parameter, so an edit to the physics reruns the simulations that depend on it.
+    """
+    root = Path(workflow.basedir) / "workflow" / "scripts" / "stochbuck"
+    digest = hashlib.sha1()
+    for sub in subpackages:
+        for path in sorted((root / sub).glob("*.py")):
+            digest.update(path.name.encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+PHYSICS_CODE = source_hash("buck", "ribcage")

@@ -34,6 +34,7 @@ rule mechanisms_doe_row:
     params:
         pdof_deg=lambda wildcards: float(wildcards.pdof),
         delta_v_kmh=lambda wildcards: MECH_ROWS[wildcards.pdof],
+        physics_code=PHYSICS_CODE,
     script:
         "../scripts/mechanisms_doe_row.py"
 

@@ -20,6 +20,7 @@ rule simulate_batch:
         "simulation"
     params:
         batch_size=config["batch_size"],
+        physics_code=PHYSICS_CODE,
     script:
         "../scripts/simulate_batch.py"
 

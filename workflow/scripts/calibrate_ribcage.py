@@ -69,6 +69,31 @@ CALIBRATED = [
         "padded arm rest on the inner door panel; 60 let the trunk sink in (cage failure), "
         "100 and 200 gave the same RMSE",
     ),
+    (
+        BUCK_CONFIG,
+        ("occupant", "joints", "lumbar", "range"),
+        "axial twist (3rd value) 0.05-0.3 rad (tried 0.05, 0.1, 0.3; was 0.3)",
+        "rad, [flexion, lateral bending, axial twist]",
+        "passive axial range of L1-S1, ~2 deg per level (White & Panjabi); 0.3 rad let the "
+        "thorax turn 75-90 deg inboard in a -15 deg crash, so the door met the back of the chest",
+    ),
+    (
+        BUCK_CONFIG,
+        ("occupant", "joints", "thoracic", "range"),
+        "axial twist 0.05-0.3 rad (tried 0.05, 0.1, 0.2, 0.3; was 0.3)",
+        "rad",
+        "the joint stands for the lower thoracic levels (~2 deg each); the upper thoracic twist "
+        "lies inside the rigid thorax segment",
+    ),
+    (
+        BUCK_CONFIG,
+        ("occupant", "joints", "lumbar", "stiffness"),
+        "axial 80-300 Nm/rad (tried 80, 300; was 80, thoracic 100)",
+        "Nm/rad",
+        "passive torsional stiffness inside the range (same value for the thoracic joint); a "
+        "bounded random search over door/arm-rest crush pads, damping and arm-rest geometry "
+        "(16 DOEs) found nothing better than this twist change alone",
+    ),
 ]
 
 
@@ -214,38 +239,41 @@ NOTES = """
   ellipsoids (often the abdomen link), not on the cage's skin, and a 60 mm sphere around it
   missed the ribs the pad presses on. `replay_history(..., sources=...)` replays a subset of the
   sources (used for the mechanism attribution).
+* `buck/run.py` records the steering-rim contact as a line load (five points 200 mm along the
+  rim's lateral axis) instead of one point: the -15 deg / 80 km/h run put ~10 kN of rim load on
+  one 60 mm patch and failed with the cage unstable (> 150 mm node displacement).
+* The spine's axial twist (lumbar and thoracic joints, table above): the thorax had turned 75-90
+  deg inboard by the time a -15 deg run reached the door and 33-59 deg at -25 deg; now 22-33 deg
+  at -25 deg and 14-21 deg at -35 deg.
+* Not calibration, but it moves the table: the crash force now stays fixed in the ground frame
+  while the vehicle yaws (docs/buck.md), so the vehicle-frame pulse angle turns towards frontal
+  by the yaw angle; the buck steps at 0.2 ms (converged against 0.1 ms).
 * The rib cage's free parameters were not changed: the errors below come from where and when
   the side structure loads the chest, not from the cage's stiffness, and the frontal row
   (-15 deg) already sits close to the published values.
+* Tried and dropped: crushable door trim and arm rest (a pad on a prismatic joint with a
+  force-capped motor, crush 2-8 kN over 20-60 mm, then bottoming out), with door damping 0.5-2
+  kNs/m and the arm-rest geometry in its ranges, in a bounded random search of 16 DOEs: best
+  RMSE 0.32; the -45 deg / 30 km/h cell stayed at 0.77-0.93 while the -35 deg row dropped.
 
 ## Where it stands (read with the tables above)
 
-* -15 deg (mechanism I, belt + airbag) follows the published row within about 0.1.
-* -35 and -45 deg: mechanism II (arm rest on the lower outboard ribs 9-11, with rib 12) gives the
-  jump in risk between -25 and -35 deg, and dV50 drops to ~40 km/h as published. The onset with
-  delta-V is too gradual at -35 and too early at -45 (30 km/h already well above the published
-  0.01): the one-way replay is force controlled, so the full rigid-trunk contact force of the
-  buck (10-20 kN at -45 deg) goes into the cage, where the flesh, pelvis and arm of a real
-  occupant would share it.
-* -25 deg is the largest error: mechanism II should start there at high delta-V (published
-  0.95 at 70 km/h), but the model's torso reaches the arm rest with its back. The buck's thorax
-  turns about its own long axis towards the inboard side (heading -30 to -100 deg by 70-110 ms,
-  also at PDOF 0: the outboard, belted shoulder moves forward while the short buckle-side
-  segment holds the lower inboard chest; see "thorax yaw there" in the per-run table), so at -25
-  and partly -35 deg the arm rest presses on the posterior ribs near the spine, which hardly
-  strains them. Mechanism II therefore starts at -35 deg at every delta-V instead of earlier
-  for higher delta-V. This is buck kinematics (belt routing points fixed on the body, no
-  sliding of the webbing over the chest), not a rib-cage parameter, and was left for the buck.
-* Side effect on the buck: with the arm rest now within reach of the chest, the torso also
-  meets it late (after ~100 ms) in near-frontal runs, at -15 deg / 56 km/h with and without yaw
-  alike, so both runs stop at the same outboard excursion (~215 mm). tests/test_buck.py's
-  `test_yaw_turns_interior_with_outboard_motion` (yaw must reduce that excursion by > 5 mm)
-  fails for this reason; with the former arm rest (60 mm proud at 200-280 mm) it passes and
-  the DOE loses mechanism II (RMSE ~0.57).
-* Suggested next steps: let the shoulder belt slide across the chest (or re-check the torso
-  twist against the thesis' kinematics); replay door and arm rest as displacement-controlled
-  contacts (`ribcage.loads.SidePlane` / `ArmRest` placed from the buck geometry) instead of
-  recorded forces.
+* -15 deg (mechanism I, belt + airbag) follows the published row within about 0.15.
+* -35 and -45 deg: mechanism II (arm rest on the lower outboard ribs 9-11) gives the jump in
+  risk between -25 and -35 deg. The onset with delta-V is too gradual at -35 deg (-0.29 at
+  40 km/h) and far too early at -45 deg: at 30 km/h the torso meets the arm rest at ~5 m/s with
+  8-12 kN and the model gives 0.85 against the published 0.01, the largest single error. The
+  one-way replay is force controlled, so the whole rigid-trunk contact force goes into the cage,
+  where the arm, the flesh and the pelvis of a real occupant would share it.
+* -25 deg is the largest block of error (-0.27, -0.64, -0.34 at 60-80 km/h): mechanism II
+  should take over there at high delta-V. With the stiffer twist it now does at 80 km/h (I+II),
+  so the onset moves to a smaller angle for the highest delta-V as published, but too weakly:
+  the torso still meets the arm rest with its posterolateral side (thorax heading -22 to -33
+  deg), where the ribs hardly strain.
+* Suggested next steps: let the shoulder belt slide across the chest; replay door and arm rest
+  as displacement-controlled contacts (`ribcage.loads.SidePlane` / `ArmRest` placed from the
+  buck geometry) instead of recorded forces, so the cage shares the side load with the rest of
+  the body.
 """
 
 

@@ -60,6 +60,9 @@ PEAK_COLUMNS = (
         "peak_chest_load_ms",
     ]
 )
+# chosen: the lower rim presses the chest along ~200 mm of its arc (a 190 mm rim radius
+# subtends +-30 deg there); five points 50 mm apart along the rim's lateral axis
+RIM_LINE_OFFSETS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
 SWITCHES = ("airbag_enabled", "pretensioner_enabled", "limiter_enabled")
 PHASE1 = (
     "airbag_radius_mm",
@@ -520,7 +523,12 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                         [to_buck(p) for p in side_pts],
                         [np.array([0.0, -f, 0.0]) for f in side_f],
                     ),
-                    "steering_rim": ([to_buck(rim_point)], [rz_t @ rim_force]),
+                    # the rim is a line, not a point: its resultant is spread along the
+                    # rim's lateral axis (a point load of up to 10 kN would punch the cage)
+                    "steering_rim": (
+                        [to_buck(rim_point + o * st_rot[:, 1]) for o in RIM_LINE_OFFSETS_M],
+                        [rz_t @ rim_force / len(RIM_LINE_OFFSETS_M)] * len(RIM_LINE_OFFSETS_M),
+                    ),
                 }
                 thorax_hist.append(t, to_buck(thorax_pose[0]), q_th, last_loads)
     except NumericalFailure as err:
