@@ -177,6 +177,7 @@ class Belt:
             cw = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])  # -d_prev . d_next at node j+1
             capstan.append(math.exp(m * (math.pi - math.acos(max(-1.0, min(1.0, cw))))))
         for _ in range(3):
+            slipped = False
             for j in range(n_seg - 1):
                 ua, ub = u[j], u[j + 1]
                 sa, sb = length[j] - ua, length[j + 1] - ub
@@ -193,6 +194,9 @@ class Belt:
                 d = max(-0.5 * ua, min(0.5 * ub, d))
                 u[j] = ua + d
                 u[j + 1] = ub - d
+                slipped = True
+            if not slipped:  # a sweep without slip leaves nothing for the next one to do
+                break
         tension = [0.0] * n_seg
         inv_dt = 1.0 / dt
         for i in range(n_seg):
