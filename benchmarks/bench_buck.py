@@ -2,7 +2,8 @@
 
 Samples: an LHS design over the whole catalogue (stochbuck.design). Floor: the same bodies and
 links (one sample's world, built once) stepped with bare stepSimulation for the same number of
-steps as the median sample, in the same process. Last line:
+steps as the median sample, in the same process. The rib cage replay of each run's thorax load
+history (what the population runs add per sample) is timed separately on the same runs. Last line:
 median_s_per_sample=<x> floor_s=<y> ratio=<x/y>
 """
 
@@ -25,6 +26,8 @@ from stochbuck.buck.world import new_client  # noqa: E402
 from stochbuck.design import sample_design  # noqa: E402
 from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
 from stochbuck.pulse import load_pulse_basis  # noqa: E402
+from stochbuck.ribcage import RibCage  # noqa: E402
+from stochbuck.ribcage.replay import replay_history  # noqa: E402
 
 
 def main() -> None:
@@ -38,7 +41,8 @@ def main() -> None:
     design = sample_design(catalogue, args.n_samples, args.seed)
     client = new_client()
     settled_state(client, cfg)  # settle once, outside the timings (cached per process)
-    times, steps, statuses = [], [], []
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    times, cage_times, steps, statuses = [], [], [], []
     dt = cfg["solver"]["time_step_s"]
     for row in design.to_dict("records"):
         start = time.perf_counter()
@@ -46,6 +50,10 @@ def main() -> None:
         times.append(time.perf_counter() - start)
         steps.append(int(round(end_time_s(row["duration_ms"], cfg["solver"]) / dt)))
         statuses.append(result.status)
+        if result.status == "ok":
+            start = time.perf_counter()
+            replay_history(cage, result.thorax)
+            cage_times.append(time.perf_counter() - start)
     median = float(np.median(times))
     n_steps = int(np.median(steps))
 
@@ -67,6 +75,11 @@ def main() -> None:
     )
     for s in sorted(set(statuses) - {"ok"}):
         print(f"status: {s}")
+    cage_median = float(np.median(cage_times)) if cage_times else float("nan")
+    print(
+        f"rib cage replay median s={cage_median:.4f}; "
+        f"median_s_per_sample_with_ribcage={median + cage_median:.4f}"
+    )
     print(f"median_s_per_sample={median:.4f} floor_s={floor:.4f} ratio={median / floor:.3f}")
 
 
