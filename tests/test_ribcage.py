@@ -262,3 +262,85 @@ def test_replay_of_a_recorded_buck_history_matches_the_static_response(cage):
     assert replay.status == "ok"
     assert replay.deflection_mm[-1] == pytest.approx(static.chest_deflection_mm, rel=0.03)
     assert replay.chest_deflection_mm > 5.0
+
+
+def test_fast_replay_is_bit_for_bit_the_step_by_step_replay(cage):
+    # replay_history skips the load resultants and records peaks in blocks; it must give exactly
+    # what RibCage.step with PointLoads gives every substep (the replay amplifies round-off, so
+    # anything short of bitwise would drift). Sternal, airbag and side-pad loads with a thorax
+    # pose that turns, some load points without force, a failure-free and a frontal-only run.
+    from scipy.spatial.transform import Rotation
+
+    from stochbuck.ribcage.loads import PointLoads
+    from stochbuck.ribcage.replay import (
+        CONTACT_RADIUS_M,
+        SIDE_FOOTPRINT_RADIUS_M,
+        SIDE_SOURCES,
+        SOURCES,
+        replay_history,
+        thorax_frame_loads,
+    )
+
+    geom = cage.geometry
+    t = np.arange(0.0, 0.08, 1.0e-3)
+    ramp = np.clip(t / 0.03, 0.0, 1.0)[:, None]
+    pose = Rotation.from_euler("z", 20.0 * t[:, None] / t[-1], degrees=True)
+    origin = np.column_stack([-0.3 * t, 0.02 * t, 0.45 + 0.0 * t])
+    sternum = cage.mid_sternum_m + np.array([0.02, 0.0, 0.0])
+    lateral = np.flatnonzero((geom.level == 10) & (geom.side > 0))
+    flank = geom.skin0_m[lateral[np.argmax(geom.skin0_m[lateral, 1])]] - [0.0, 0.09, 0.0]
+    local = {  # (points, forces) per source in the thorax frame, (k, 3) each; forces ramp up
+        "belt": (
+            np.stack([sternum + [0.0, 0.05, 0.06], sternum - [0.0, 0.04, 0.05]]),
+            np.array([[-1500.0, -200.0, 100.0], [-1200.0, 150.0, 0.0]]),
+        ),
+        "airbag": (np.stack([sternum, sternum + [0.0, 0.0, 0.1]]), np.zeros((2, 3))),
+        "side_structure": (np.stack([flank, flank + [0.0, 0.0, 0.03]]), np.zeros((2, 3))),
+        "steering_rim": (np.stack([sternum - [0.0, 0.0, 0.12]]), np.zeros((1, 3))),
+    }
+    arrays = {"t_s": t, "position_m": origin, "quat_xyzw": pose.as_quat()}
+    rot = pose.as_matrix()  # thorax to buck frame per record
+    for source, (p, f) in local.items():
+        f = np.broadcast_to(f, (len(t),) + f.shape) * ramp[:, None]
+        if source == "airbag":  # the bag fires at 20 ms on one point only
+            f = f + np.where(t[:, None, None] > 0.02, [[-800.0, 0.0, -50.0], [0.0, 0.0, 0.0]], 0)
+        if source == "side_structure":  # the door reaches the pad at 40 ms
+            f = f + np.where(t[:, None, None] > 0.04, [[0.0, -900.0, 0.0], [0.0, -400.0, 20.0]], 0)
+        arrays[f"{source}_points_m"] = origin[:, None] + np.einsum("kij,pj->kpi", rot, p)
+        arrays[f"{source}_forces_n"] = np.einsum("kij,kpj->kpi", rot, f)
+
+    def step_by_step(sources, substeps=2):
+        cage.reset()
+        groups = [
+            ([s for s in sources if s not in SIDE_SOURCES], CONTACT_RADIUS_M, False),
+            ([s for s in sources if s in SIDE_SOURCES], SIDE_FOOTPRINT_RADIUS_M, True),
+        ]
+        groups = [g for g in groups if g[0]]
+        prev = [thorax_frame_loads(arrays, 0, g[0]) for g in groups]
+        deflection = np.zeros(len(t))
+        for k in range(1, len(t)):
+            now = [thorax_frame_loads(arrays, k, g[0]) for g in groups]
+            dt = (t[k] - t[k - 1]) / substeps
+            for j in range(1, substeps + 1):
+                w = j / substeps
+                cage.step(
+                    dt,
+                    [
+                        PointLoads((1 - w) * p0 + w * p1, (1 - w) * f0 + w * f1, r, fp)
+                        for (_, r, fp), (p0, f0), (p1, f1) in zip(groups, prev, now)
+                    ],
+                )
+            deflection[k] = cage.chest_deflection_mm(peak=False)
+            prev = now
+        return cage.peak_site_strain(), cage.chest_deflection_mm(), deflection, cage.status
+
+    for sources in (SOURCES, ("belt", "airbag", "steering_rim")):
+        fast = replay_history(cage, arrays, substeps=2, sources=sources)
+        fast_sites, fast_last = cage.peak_site_strain(), cage.last_load.forces_n
+        sites, peak_mm, deflection, status = step_by_step(sources)
+        assert fast.status == status == "ok"
+        np.testing.assert_array_equal(fast_sites, sites)
+        assert fast.chest_deflection_mm == peak_mm
+        np.testing.assert_array_equal(fast.deflection_mm, deflection)
+        np.testing.assert_array_equal(fast_last, cage.last_load.forces_n)
+    assert max(fast.peak_rib_strains.values()) > 1e-3

@@ -80,6 +80,9 @@ class RibCage:
         self.strain_operator: StrainOperator = build_strain_operator(self.network, params)
         geom = self.geometry
         self._free_nodes = np.flatnonzero(~geom.fixed)
+        # node -> its three entries in the free-DOF vector (fixed nodes never move)
+        self._free_slot = np.full((geom.n_nodes, 3), -1)
+        self._free_slot[self._free_nodes] = np.arange(3 * len(self._free_nodes)).reshape(-1, 3)
         self._mass_nodes = self.network.mass_kg[::3]
         # mid-sternum: linear interpolation between the two sternum nodes around its height
         z = geom.x0_m[geom.sternum, 2]
@@ -87,6 +90,8 @@ class RibCage:
         upper, lower = geom.sternum[below - 1], geom.sternum[below]
         w = (z[below - 1] - geom.mid_sternum_z_m) / (z[below - 1] - z[below])
         self._mid_sternum = (upper, lower, w)
+        if geom.fixed[[upper, lower]].any():  # _record_states reads them from the free DOFs
+            raise ValueError("the chest-deflection point must lie between free sternum nodes")
         self.reset()
 
     @classmethod
@@ -113,8 +118,10 @@ class RibCage:
         n = self.geometry.n_nodes
         if not hasattr(self, "_disp"):
             self._disp, self._vel = np.zeros((n, 3)), np.zeros((n, 3))
-        self._disp[self._free_nodes] = u.reshape(-1, 3)
-        self._vel[self._free_nodes] = v.reshape(-1, 3)
+        # through flat views and the free-DOF index: a third of the cost of (n, 3) row indexing
+        free_dof = self.network.free_dof
+        self._disp.reshape(-1)[free_dof] = u
+        self._vel.reshape(-1)[free_dof] = v
         self._pos = self.geometry.x0_m + self._disp
 
     @property
@@ -184,28 +191,37 @@ class RibCage:
         self.t_s += dt_s
         if not self.ok:
             return load.force_n, load.moment_nm
-        net = self.network
         free = self._free_nodes
         f = load.forces_n[free]
         if frame_acceleration_mps2 is not None or frame_angular_velocity_rps is not None:
             f = f + self._frame_loads(
                 frame_acceleration_mps2, frame_angular_velocity_rps, frame_angular_acceleration_rps2
             )
-        f = f.reshape(-1)
-        rhs = net.mass_kg * self._v + dt_s * (f - net.stiffness @ self._u)
-        v_new = net.step_solver(dt_s).solve(rhs)
-        u_new = self._u + dt_s * v_new
-        reason = self._check(u_new, v_new)
-        if reason:
-            self.status = reason
+        v_old = self._v
+        if not self._advance(dt_s, f.reshape(-1)):
             return load.force_n, load.moment_nm
-        inertia = (self._mass_nodes[:, None] * (v_new - self._v).reshape(-1, 3)) / dt_s
-        self._set_state(u_new, v_new)
+        inertia = (self._mass_nodes[:, None] * (self._v - v_old).reshape(-1, 3)) / dt_s
         self._record()
         x_free = self._pos[free]
         force = load.force_n - inertia.sum(axis=0)
         moment = load.moment_nm - moment_sum(x_free, inertia)
         return force, moment
+
+    def _advance(self, dt_s: float, f_free: np.ndarray, solver=None) -> bool:
+        """One backward-Euler step under the free-DOF forces f_free (3 n_free,), without the
+        peak recording or the reaction on the thorax (step adds those; replay_history records
+        its states in batches and needs no reaction). False, with the status set and the state
+        kept, if the step failed. `solver`: the factorised step matrix for dt_s, if at hand."""
+        net = self.network
+        rhs = net.mass_kg * self._v + dt_s * (f_free - net.stiffness @ self._u)
+        v_new = (solver or net.step_solver(dt_s)).solve(rhs)
+        u_new = self._u + dt_s * v_new
+        reason = self._check(u_new, v_new)
+        if reason:
+            self.status = reason
+            return False
+        self._set_state(u_new, v_new)
+        return True
 
     def _frame_loads(self, acc, omega, alpha) -> np.ndarray:
         x = self._pos[self._free_nodes]
@@ -240,6 +256,25 @@ class RibCage:
         dx, dres = self._mid_sternum_displacement()
         self._peak_deflection_m = max(self._peak_deflection_m, -dx)
         self._peak_resultant_m = max(self._peak_resultant_m, dres)
+
+    def _record_states(self, u_rows: np.ndarray) -> None:
+        """_record for a batch of past states (rows of free-DOF displacements, any order).
+
+        The peaks are maxima, so recording a run's states in blocks gives the same peaks as
+        recording each step, with one sparse product per block instead of one per step.
+        """
+        if not len(u_rows):
+            return
+        np.maximum(
+            self._peak_site, self.strain_operator.site_strain_max(u_rows), out=self._peak_site
+        )
+        upper, lower, w = self._mid_sternum
+        slot = self._free_slot
+        vec = (1.0 - w) * u_rows[:, slot[upper]] + w * u_rows[:, slot[lower]]
+        self._peak_deflection_m = max(self._peak_deflection_m, float((-vec[:, 0]).max()))
+        # |vec| row by row as np.linalg.norm rounds it (a dot product each)
+        resultant = np.sqrt(np.matmul(vec[:, None, :], vec[:, :, None]))
+        self._peak_resultant_m = max(self._peak_resultant_m, float(resultant.max()))
 
     # --- static -------------------------------------------------------------------------------------
 

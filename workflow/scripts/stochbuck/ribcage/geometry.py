@@ -80,13 +80,18 @@ class CageGeometry:
         return np.flatnonzero(self.normal[:, 0] > 0.0)
 
     @cached_property
+    def skin_offset_m(self) -> np.ndarray:
+        """(n, 3) offset of each node's skin point: the soft-tissue thickness along the normal."""
+        return self.soft_tissue_m[:, None] * self.normal
+
+    @cached_property
     def skin0_m(self) -> np.ndarray:
         """Rest skin points: each node offset outward by the soft-tissue thickness."""
-        return self.x0_m + self.soft_tissue_m[:, None] * self.normal
+        return self.x0_m + self.skin_offset_m
 
     def skin_points(self, positions_m: np.ndarray) -> np.ndarray:
         """Skin points of the deformed cage (normals kept at rest: small-rotation model)."""
-        return positions_m + self.soft_tissue_m[:, None] * self.normal
+        return positions_m + self.skin_offset_m  # the offset is cached: loads ask every step
 
     def edges(self) -> np.ndarray:
         """(m, 2) node pairs of every rib, cartilage and sternum segment (for drawing)."""

@@ -530,34 +530,75 @@ def point_loads(geom, positions, points_m, forces_n, radius_m=0.05, footprint=Fa
 
     footprint: distance measured normal to the force (a pad's footprint along its line of
     action); only the skin layer first met along the line takes it (within radius_m of the most
-    upstream facing skin point; the far side of the chest is excluded).
+    upstream facing skin point; the far side of the chest is excluded). A force that finds no
+    skin goes straight to the thorax.
     """
     points = np.atleast_2d(np.asarray(points_m, float))
     loads = np.atleast_2d(np.asarray(forces_n, float))
-    n = len(positions)
     skin = geom.skin_points(positions)
-    forces = np.zeros((n, 3))
+    forces, missed = spread_point_forces(geom, skin, points, loads, radius_m, footprint)
     direct_f, direct_m = np.zeros(3), np.zeros(3)
-    for point, f in zip(points, loads):
-        if not np.any(f):
-            continue
-        rel = skin - point
-        facing = geom.normal @ f < 0.0
-        if footprint:
-            u = f / np.linalg.norm(f)
-            along = rel @ u
-            rel = rel - np.outer(along, u)
-            # the pad stops at the first skin it meets: only skin within radius_m (a curved
-            # flank's depth under the pad) of the most upstream facing point takes the load
-            first = (np.linalg.norm(rel, axis=1) < radius_m) & facing
-            if np.any(first):
-                facing &= along <= along[first].min() + radius_m
-        dist = np.linalg.norm(rel, axis=1)
-        mask = (dist < radius_m) & facing
-        if np.any(mask):
-            w = geom.area_m2[mask] * (1.0 - dist[mask] / radius_m)
-            forces[mask] += np.outer(w / w.sum(), f)
-        else:
-            direct_f += f
-            direct_m += moment_sum(point[None], f[None])
+    for point, f in zip(points[missed], loads[missed]):  # in turn: the same rounding
+        direct_f += f
+        direct_m += moment_sum(point[None], f[None])
     return _finish(forces, positions, direct_f, direct_m)
+
+
+def spread_point_forces(geom, skin, points, forces, radius_m, footprint=False):
+    """Node forces (n, 3) of point forces (k, 3) at points (k, 3) spread over the skin points
+    (n, 3), and a (k,) mask of the forces that found no skin (see point_loads).
+
+    A replay calls this every substep: the distances of all points to all skin points come out
+    of one pass, by coordinate ((k, n) arrays; numpy is slow on a trailing axis of 3), and zero
+    forces are skipped (they neither load the skin nor miss it). The rest stays per point, in
+    the original order and with the same numpy calls, so the node forces are bit-for-bit those
+    of a loop over the points: a replay amplifies last-bit changes (see replay.py). That is why
+    the facing test is one matrix-vector product per point over all nodes: BLAS rounds a
+    matrix-matrix product, or one over a subset of the rows, differently, and the sign decides
+    whether a node takes load.
+    """
+    node_forces = np.zeros((len(skin), 3))
+    missed = np.zeros(len(points), bool)
+    active = forces.any(axis=1).nonzero()[0]  # (1-d .nonzero(): np.flatnonzero's overhead)
+    if not len(active):
+        return node_forces, missed
+    p, f = points[active], forces[active]
+    if footprint:
+        dist, facing = _footprint_distances(geom, skin, p, f, radius_m)
+        within = (dist < radius_m) & facing
+    else:
+        # (a - b)^2 summed x, y, z in turn: what np.linalg.norm(skin - point, axis=1) does
+        dx = skin[:, 0] - p[:, 0, None]
+        dy = skin[:, 1] - p[:, 1, None]
+        dz = skin[:, 2] - p[:, 2, None]
+        dist = np.sqrt(dx * dx + dy * dy + dz * dz)
+        within = dist < radius_m  # the facing test follows only for points with skin in reach
+    missed[active] = True  # until a point finds skin
+    for i in within.any(axis=1).nonzero()[0]:
+        # skin the force pushes into
+        idx = (within[i] if footprint else within[i] & (geom.normal @ f[i] < 0.0)).nonzero()[0]
+        if len(idx):
+            missed[active[i]] = False
+            w = geom.area_m2[idx] * (1.0 - dist[i][idx] / radius_m)
+            node_forces[idx] += (w / np.add.reduce(w))[:, None] * f[i]  # w.sum(), less overhead
+    return node_forces, missed
+
+
+def _footprint_distances(geom, skin, points, forces, radius_m):
+    """Distance of every skin point from each force's line of action and which skin each pad
+    loads (facing it, and not beyond the first skin layer it meets): (k, n) each."""
+    dist, facing = [], []
+    for point, f in zip(points, forces):
+        rel = skin - point
+        face = geom.normal @ f < 0.0
+        u = f / np.linalg.norm(f)
+        along = rel @ u
+        rel = rel - np.outer(along, u)
+        # the pad stops at the first skin it meets: only skin within radius_m (a curved flank's
+        # depth under the pad) of the most upstream facing point takes the load
+        first = (np.linalg.norm(rel, axis=1) < radius_m) & face
+        if np.any(first):
+            face &= along <= along[first].min() + radius_m
+        dist.append(np.linalg.norm(rel, axis=1))
+        facing.append(face)
+    return np.array(dist), np.array(facing)

@@ -241,12 +241,19 @@ class BandedSPD:
         band = np.zeros((self.bandwidth + 1, a.shape[0]))
         band[self.bandwidth + rows - cols, cols] = vals
         self.factor = scipy.linalg.cholesky_banded(band)
+        # LAPACK's banded Cholesky solve, called directly: cho_solve_banded runs the same routine
+        # behind ~20 us of argument checks and batching, a third of the solve at this size
+        (self._pbtrs,) = scipy.linalg.get_lapack_funcs(("pbtrs",), (self.factor,))
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        out = np.empty_like(rhs)
-        out[self.perm] = scipy.linalg.cho_solve_banded(
-            (self.factor, False), rhs[self.perm], check_finite=False
-        )
+        rhs = np.asarray(rhs, float)
+        if rhs.shape[0] != self.factor.shape[1]:
+            raise ValueError(f"right-hand side needs {self.factor.shape[1]} rows, got {rhs.shape}")
+        x, info = self._pbtrs(self.factor, rhs[self.perm], lower=False, overwrite_b=True)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"banded Cholesky solve failed (info {info})")
+        out = np.empty_like(x)
+        out[self.perm] = x
         return out
 
 

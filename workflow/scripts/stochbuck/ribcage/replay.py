@@ -8,6 +8,15 @@ the cage with a few substeps per record interval, the loads interpolated linearl
 
 This is the offline path (the buck's rigid thorax does not feel the cage). For two-way coupling
 the buck calls RibCage.step every step with Belt / Airbag / PointLoads descriptions instead.
+
+Every population sample is replayed, so the loop is lean: all records are moved to the thorax
+frame and interpolated up front, each substep spreads a group's forces in one pass
+(loads.spread_point_forces) and advances the cage without the load resultants and the reaction
+on the thorax (RibCage._advance), and the strain peaks are taken over blocks of states. The
+results are bit-for-bit those of calling RibCage.step with PointLoads every substep, and must
+stay so: a force spread over nodes at the edge of its radius makes the replay ill-conditioned
+(a 1e-14 change in the recorded forces moves peak rib strains by up to 1 %), so any arithmetic
+in the loads or the integrator that rounds differently changes results, not just the last bit.
 """
 
 from __future__ import annotations
@@ -17,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import RibCage
-from .loads import PointLoads
+from .loads import PointLoads, spread_point_forces
 
 SOURCES = ("belt", "airbag", "side_structure", "steering_rim")  # buck.thorax.LOAD_SOURCES
 CONTACT_RADIUS_M = 0.06  # chosen: a recorded point force spreads over the skin within 60 mm
@@ -49,6 +58,21 @@ def thorax_frame_loads(arrays: dict, k: int, sources=SOURCES) -> tuple[np.ndarra
         points.append((p - origin) @ rot)  # R^T (p - origin), row by row
         forces.append(f @ rot)
     return np.vstack(points), np.vstack(forces)
+
+
+def _thorax_frame_history(arrays: dict, n: int, sources) -> tuple[np.ndarray, np.ndarray]:
+    """thorax_frame_loads of the first n records at once: points and forces (n, k, 3)."""
+    # one record at a time as thorax_frame_loads does: a vectorised quaternion norm rounds
+    # differently, and a replay amplifies last-bit changes (see loads.spread_point_forces)
+    rot = np.array([matrix_from_quat_xyzw(q) for q in arrays["quat_xyzw"][:n]]).reshape(n, 3, 3)
+    origin = np.asarray(arrays["position_m"], float)[:n].reshape(n, 1, 3)
+    points, forces = [np.zeros((n, 0, 3))], [np.zeros((n, 0, 3))]
+    for source in sources:
+        p = np.asarray(arrays[f"{source}_points_m"], float)[:n].reshape(n, -1, 3)
+        f = np.asarray(arrays[f"{source}_forces_n"], float)[:n].reshape(n, -1, 3)
+        points.append((p - origin) @ rot)  # R^T (p - origin), row by row
+        forces.append(f @ rot)
+    return np.concatenate(points, axis=1), np.concatenate(forces, axis=1)
 
 
 @dataclass(frozen=True)
@@ -87,19 +111,76 @@ def replay_history(
         ([s for s in sources if s in SIDE_SOURCES], side_radius_m, True),
     ]
     groups = [g for g in groups if g[0]]
-    prev = [thorax_frame_loads(arrays, 0, g[0]) for g in groups]
+    # per group: radius, footprint and its loads at every substep, (records - 1, substeps, ...)
+    spreads = [
+        (radius, footprint, *_substep_loads(arrays, len(t), group_sources, substeps))
+        for group_sources, radius, footprint in groups
+    ]
+    geom, free_dof = cage.geometry, cage.network.free_dof
+    no_force = np.zeros(len(free_dof))
+    states = _StateBuffer(cage)
+    last = len(t) - 1
     for k in range(1, len(t)):
-        now = [thorax_frame_loads(arrays, k, g[0]) for g in groups]
         dt = (t[k] - t[k - 1]) / substeps
-        for j in range(1, substeps + 1):
-            w = j / substeps
-            loads = [
-                PointLoads((1 - w) * p0 + w * p1, (1 - w) * f0 + w * f1, radius, footprint)
-                for (_, radius, footprint), (p0, f0), (p1, f1) in zip(groups, prev, now)
-            ]
-            cage.step(dt, loads)
+        solver = cage.network.step_solver(dt) if substeps > 0 else None
+        for j in range(substeps):
+            if not cage.ok or (k == last and j == substeps - 1):
+                # RibCage.step itself: after a failure it keeps the cage frozen, and on the
+                # final substep it leaves cage.last_load as a step-by-step replay did
+                loads = [PointLoads(p[k - 1, j], f[k - 1, j], r, fp) for r, fp, p, f, _ in spreads]
+                cage.step(dt, loads)
+                continue
+            # RibCage.step without what a replay does not use (the load resultants and the
+            # reaction on the thorax), its states' peaks recorded in blocks. The groups' node
+            # forces add up in the order RibCage.evaluate_loads adds them (a group without
+            # force would add exact zeros, so it is left out).
+            cage.t_s += dt
+            skin = geom.skin_points(cage._pos)
+            node_forces = None
+            for radius, footprint, p, f, loaded in spreads:
+                if loaded[k - 1, j]:
+                    part, _ = spread_point_forces(
+                        geom, skin, p[k - 1, j], f[k - 1, j], radius, footprint
+                    )
+                    node_forces = part if node_forces is None else node_forces + part
+            f_free = no_force if node_forces is None else node_forces.reshape(-1)[free_dof]
+            if cage._advance(dt, f_free, solver):
+                states.add(cage._u)
         deflection[k] = cage.chest_deflection_mm(peak=False)
-        prev = now
+    states.flush()
     return ReplayResult(
         cage.peak_rib_strains(), cage.chest_deflection_mm(), cage.status, t, deflection
     )
+
+
+def _substep_loads(arrays: dict, n: int, sources, substeps: int):
+    """Points and forces of `sources` in the thorax frame at every substep, interpolated
+    linearly between the n records, (n - 1, substeps, k, 3) each, and whether any force acts,
+    (n - 1, substeps): substep j (1..substeps) after record i is (1 - j/s) rec[i] + j/s rec[i+1].
+    """
+    points, forces = _thorax_frame_history(arrays, n, sources)
+    w = (np.arange(1, substeps + 1) / substeps)[:, None, None]
+    p_sub = (1 - w) * points[:-1, None] + w * points[1:, None]
+    f_sub = (1 - w) * forces[:-1, None] + w * forces[1:, None]
+    return p_sub, f_sub, f_sub.any(axis=(2, 3))
+
+
+class _StateBuffer:
+    """Collects a run's free-DOF displacements and records their peaks in blocks."""
+
+    BLOCK = 64  # states per block: one sparse product each, its arrays still cache-sized
+
+    def __init__(self, cage: RibCage):
+        self.cage = cage
+        self.rows = np.empty((self.BLOCK, cage.network.n_free))
+        self.n = 0
+
+    def add(self, u: np.ndarray) -> None:
+        self.rows[self.n] = u
+        self.n += 1
+        if self.n == self.BLOCK:
+            self.flush()
+
+    def flush(self) -> None:
+        self.cage._record_states(self.rows[: self.n])
+        self.n = 0
