@@ -269,8 +269,32 @@ NOTES = """
   should take over there at high delta-V. With the stiffer twist it now does at 80 km/h (I+II),
   so the onset moves to a smaller angle for the highest delta-V as published, but too weakly:
   the torso still meets the arm rest with its posterolateral side (thorax heading -22 to -33
-  deg), where the ribs hardly strain.
-* Suggested next steps: let the shoulder belt slide across the chest; replay door and arm rest
+  deg), where the ribs hardly strain. The cause is the belt, not a parameter: even in a pure
+  frontal (PDOF 0, 60 km/h) the pelvis turns -34 deg and the chest -24 deg to face inboard,
+  because the lower shoulder-belt routing point (inboard lower ribs) takes 4-6.6 kN towards the
+  buckle while the clavicle point takes 1-3 kN, a net inboard twisting moment of ~190 Nm on the
+  chest; a belted driver's chest turns the other way (the inboard shoulder comes forward).
+  Extra routing points (mid-sternum; top of the shoulder) and a lower inboard point left it
+  (RMSE 0.32, 0.30, NaN with failed runs); so did stiffer hips, no seat friction, no grip, no
+  airbag and no belt friction.
+* Other bounded changes tried on this model (one DOE each): arm-rest protrusion 60 / 75 / 82 mm
+  (RMSE 0.39 / 0.39 / 0.35: -45 deg / 30 km/h falls to 0.03-0.71 but the -35 deg row collapses);
+  seat-cushion side bolsters (0.43); intercostal stiffness x4 (0.32); cortical thickness x0.8
+  (0.255, but the frontal row rises to 0.49 at -15 deg / 60 km/h against 0.28 published, so it
+  was not taken).
+* Belt routing with its lower end on the pelvis (four chest points from the clavicle to the
+  lower inboard ribs on the thorax surface, then one at the inboard hip): the twist is gone
+  (thorax heading -3 to +4 deg at side contact), but the frontal row drops (0.01 at -15 deg /
+  60 km/h: the lower-rib routing point no longer concentrates the belt load there) and 10-12 of
+  the oblique runs end with the cage unstable (node displacement 150-160 mm) under the
+  force-controlled side loads. Softer, less damped side contacts (40 kN/m, 0.4 kNs/m: the pad in
+  series with the chest) bring -45 deg / 30 km/h to 0.03 but take the -35 deg row to 0.01-0.25.
+  So the belt routing, the chest's share of the side load and the cage's lateral limit have to
+  be redesigned together; no combination was taken.
+* Suggested next steps: let the shoulder belt slide across the chest (a webbing that can move
+  over the torso removes the fixed lower-rib anchor point of the twist); put the chest's own
+  compliance in series with the arm rest (a rigid trunk on a 200 kN/m pad gives 8-12 kN at
+  4-5 m/s, a real chest ~5 kN); replay door and arm rest
   as displacement-controlled contacts (`ribcage.loads.SidePlane` / `ArmRest` placed from the
   buck geometry) instead of recorded forces, so the cage shares the side load with the rest of
   the body.
