@@ -441,6 +441,20 @@ def test_summary_says_when_field_data_are_missing(sim_frame):
     flagged = v.flagged_runs(status)
     assert flagged["n_samples"].sum() == 2
     text = v.summary_markdown(head, reg, flagged)
+    unstable = pd.DataFrame(
+        {
+            "sample": [3, 7, 9],
+            "status": [
+                "rib cage unstable: node displacement 151 mm > 150 mm at t = 69.3 ms",
+                "rib cage unstable: node displacement 155 mm > 150 mm at t = 80.5 ms",
+                "blow-up (link speed 61 m/s)",
+            ],
+        }
+    )
+    kinds = v.flagged_runs(unstable)
+    assert kinds["n_samples"].tolist() == [2, 1]
+    assert kinds.loc[0, "status"] == "rib cage unstable: node displacement # mm > # mm at t = # ms"
+    assert kinds.loc[0, "samples"] == "3 7"
     assert "No field data were given" in text
     assert "`field_data.nass_dir`" in text and '"Field data"' in text
     assert "2 samples have a non-ok status" in text and "delta_v_kmh" in text

@@ -68,6 +68,7 @@ normalised to the largest.
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -959,12 +960,27 @@ def headline_table(
     return pd.DataFrame(rows)
 
 
+def status_kind(status: str) -> str:
+    """A status with its numbers replaced by '#', so runs that failed the same way group together
+    ('rib cage unstable: node displacement # mm > # mm at t = # ms')."""
+    return re.sub(r"-?\d+(\.\d+)?(e[-+]?\d+)?", "#", str(status))
+
+
 def flagged_runs(risk_df: pd.DataFrame) -> pd.DataFrame:
-    """Samples whose run status is not ok, counted per status."""
+    """Samples whose run status is not ok, counted per kind of status (numbers stripped) with
+    their sample ids; each sample's full status stays in peaks.parquet / risk.parquet."""
     _require(risk_df, ["sample", "status"], "risk table")
     per_sample = risk_df.drop_duplicates("sample")
-    bad = per_sample[per_sample["status"].ne("ok")]
-    counts = bad.groupby("status").size().rename("n_samples").reset_index()
+    bad = per_sample[per_sample["status"].ne("ok")].assign(
+        status=lambda d: d["status"].map(status_kind)
+    )
+    grouped = bad.groupby("status", sort=True)["sample"]
+    counts = pd.DataFrame(
+        {
+            "n_samples": grouped.size(),
+            "samples": grouped.agg(lambda ids: " ".join(str(int(i)) for i in sorted(ids))),
+        }
+    ).reset_index()
     return counts.sort_values("n_samples", ascending=False, kind="stable").reset_index(drop=True)
 
 
