@@ -169,3 +169,15 @@ def test_side_pad_footprint_reaches_the_ribs_an_off_skin_point_misses():
     assert np.all(geom.side[loaded] > 0)  # only the outboard face, never the far side
     assert set(geom.level[loaded]) <= {8, 9, 10, 11, 12}
     assert pad.forces_n.sum(axis=0) == pytest.approx(force, abs=1e-6)
+
+
+def test_frontal_row_follows_the_published_row(reduced_doe):
+    """Mechanism I (belt + airbag, -15 deg) meets the calibration target: the published cells of
+    that row in the reduced grid lie within an RMSE of 0.15 of the thesis' values. (The oblique
+    rows do not yet; the full table and why are in docs/calibration.md.)"""
+    _, (_, doe) = reduced_doe
+    model = mech.layout_table(doe, "p_ais3", 30.0)
+    cells = [(p, v) for (p, v) in mech.PUBLISHED_AIS3_AGE30 if p == -15.0 and v in model.columns]
+    assert len(cells) >= 2
+    err = [model.loc[p, v] - mech.PUBLISHED_AIS3_AGE30[(p, v)] for p, v in cells]
+    assert np.sqrt(np.mean(np.square(err))) <= 0.15
