@@ -134,6 +134,12 @@ def test_free_parameters_are_bounded_and_act_physically():
         RibCage.from_config(overrides={"cartilage_stiffness_scale": 10.0})
     with pytest.raises(ValueError, match="unknown rib cage free parameter"):
         RibCage.from_config(overrides={"rib_strength": 1.0})
+    from stochbuck.ribcage.params import free_parameter_values, read_config
+
+    broken = read_config()
+    broken["free_parameters"]["section_scale"] = 1.1  # a bare number instead of nominal/bounds
+    with pytest.raises(ValueError, match="free_parameters.section_scale needs 'nominal'"):
+        free_parameter_values(broken)
 
 
 def test_kroell_hub_impacts(cage):

@@ -113,6 +113,12 @@ def _levels(values, name: str) -> np.ndarray:
 def free_parameter_values(cfg: dict, overrides: dict | None = None) -> dict:
     """Nominal free parameters with `overrides` applied; unknown names or out-of-bounds values raise."""
     spec = cfg["free_parameters"]
+    for name, entry in spec.items():
+        if not isinstance(entry, dict) or "nominal" not in entry or "bounds" not in entry:
+            raise ValueError(
+                f"ribcage config: free_parameters.{name} needs 'nominal' and 'bounds', "
+                f"got {entry!r}"
+            )
     values = {name: float(entry["nominal"]) for name, entry in spec.items()}
     for name, value in (overrides or {}).items():
         if name not in spec:
