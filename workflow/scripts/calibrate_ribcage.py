@@ -290,7 +290,12 @@ NOTES = """
   force-controlled side loads. Softer, less damped side contacts (40 kN/m, 0.4 kNs/m: the pad in
   series with the chest) bring -45 deg / 30 km/h to 0.03 but take the -35 deg row to 0.01-0.25.
   So the belt routing, the chest's share of the side load and the cage's lateral limit have to
-  be redesigned together; no combination was taken.
+  be redesigned together; no combination was taken. Worth keeping for that redesign: with the
+  belt spread over four chest points the mid-sternal deflection under the belt becomes PMHS-like
+  (25 mm from the belt alone, 34 mm with the airbag, -35 deg / 50 km/h) instead of the current
+  ~7 mm, and the runs that fail do so only under belt + airbag + side loads together (each
+  source alone replays fine). A grid over cortical thickness 0.7-1.0 x side stiffness 40-150
+  kN/m x damping 0.5-2 kNs/m left 4-12 of 20 runs failed in every combination.
 * Suggested next steps: let the shoulder belt slide across the chest (a webbing that can move
   over the torso removes the fixed lower-rib anchor point of the twist); put the chest's own
   compliance in series with the arm rest (a rigid trunk on a 200 kN/m pad gives 8-12 kN at
