@@ -282,6 +282,10 @@ NOTES = """
   seat-cushion side bolsters (0.43); intercostal stiffness x4 (0.32); cortical thickness x0.8
   (0.255, but the frontal row rises to 0.49 at -15 deg / 60 km/h against 0.28 published, so it
   was not taken).
+* A third thorax routing point on the mid-sternum (clavicle, sternum, lower inboard ribs) gives
+  PMHS-like mid-sternal deflection (40-53 mm over the DOE instead of 4-14 mm) with every run ok,
+  but RMSE 0.319 and a non-monotonic -25 deg row (0.13, 0.04, 0.85 at 60-80 km/h); with
+  cortical thickness x0.9 / x0.8 on top the -15 deg / 80 km/h cage fails. Not taken.
 * Belt routing with its lower end on the pelvis (four chest points from the clavicle to the
   lower inboard ribs on the thorax surface, then one at the inboard hip): the twist is gone
   (thorax heading -3 to +4 deg at side contact), but the frontal row drops (0.01 at -15 deg /
