@@ -203,3 +203,28 @@ def test_cli_json_and_unknown_key(capsys):
         cli_run_case.main(["--delta-v-kmh", "56", "--pdof-deg", "0", "--set", "no_such_key=1"]) == 2
     )
     assert "no_such_key" in capsys.readouterr().err
+
+
+def test_pulse_direction_stays_fixed_on_the_ground_while_the_buck_yaws(catalogue, basis):
+    """Complete boundary condition: the apparent gravity's horizontal part (the crash pulse in
+    the non-rotating simulation frame) keeps the PDOF direction while the buck yaws; the
+    constant-angle approximation turns with the buck instead. The per-step history the step loop
+    uses equals the step-by-step formula."""
+    from stochbuck.buck.kinematics import buck_motion
+
+    sample = nominal_sample(
+        catalogue, {"delta_v_kmh": 60.0, "pdof_deg": -30.0, "yaw_scale": -0.0068}
+    )
+    motion = buck_motion(sample, basis, 2e-4, 0.15)
+    history = motion.gravity_history(9.81)
+    k = int(np.argmax(motion.decel_mps2))
+    assert motion.yaw_rad[k] > np.radians(0.5)
+    for i in (0, k // 2, k, motion.n_steps - 1):
+        assert np.allclose(history[i], motion.gravity_sim(i, 9.81), rtol=0, atol=1e-9)
+    gx, gy, _ = history[k]
+    # g - a_H points along -a_H: at -PDOF in the ground frame, whatever the yaw
+    assert np.degrees(np.arctan2(gy, gx)) == pytest.approx(30.0, abs=1e-6)
+    constant = buck_motion({**sample, "pulse_angle_deg": -30.0}, basis, 2e-4, 0.15)
+    gx_c, gy_c, _ = constant.gravity_history(9.81)[k]
+    angle_c = np.degrees(np.arctan2(gy_c, gx_c))  # turned with the buck by the yaw angle
+    assert angle_c == pytest.approx(30.0 + np.degrees(constant.yaw_rad[k]), abs=1e-6)

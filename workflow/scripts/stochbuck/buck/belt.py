@@ -58,6 +58,7 @@ class Belt:
         nodes.append((FIXED, fixed["outboard_anchor_mm"]))
         self.kinds = [k for k, _ in nodes]
         self.local = [p for _, p in nodes]
+        self._fixed_yaw, self._fixed_sim = None, None
         # per-kind index and local-point arrays: node positions as three batched transforms
         for kind in (FIXED, THORAX, PELVIS):
             idx = [i for i, k in enumerate(self.kinds) if k == kind]
@@ -95,7 +96,10 @@ class Belt:
     def node_positions(self, frame, thorax_pose, pelvis_pose) -> np.ndarray:
         out = np.empty((len(self.kinds), 3))
         fixed = self._fixed_idx
-        out[fixed] = (self._fixed_local - frame.axis) @ frame.rz.T + frame.axis
+        if self._fixed_yaw != frame.yaw:  # anchorages move only when the buck yaws
+            self._fixed_sim = (self._fixed_local - frame.axis) @ frame.rz.T + frame.axis
+            self._fixed_yaw = frame.yaw
+        out[fixed] = self._fixed_sim
         out[self._thorax_idx] = thorax_pose[0] + self._thorax_local @ thorax_pose[1].T
         out[self._pelvis_idx] = pelvis_pose[0] + self._pelvis_local @ pelvis_pose[1].T
         return out

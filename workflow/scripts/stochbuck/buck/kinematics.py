@@ -61,6 +61,17 @@ class BuckMotion:
         ax, ay, _ = self.accel_buck(k)
         return np.array([-(c * ax - s * ay), -(s * ax + c * ay), -g_mps2])
 
+    def gravity_history(self, g_mps2: float) -> list[tuple[float, float, float]]:
+        """gravity_sim for every step at once (the step loop reads one tuple per step)."""
+        if self.constant_angle_rad is not None:
+            theta = np.full(self.t_s.size, self.constant_angle_rad)
+        else:
+            theta = self.pdof_rad + self.yaw_rad
+        ax, ay = -self.decel_mps2 * np.cos(theta), self.decel_mps2 * np.sin(theta)
+        c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
+        gx, gy = -(c * ax - s * ay), -(s * ax + c * ay)
+        return [(x, y, -g_mps2) for x, y in zip(gx.tolist(), gy.tolist())]
+
     def vehicle_pulse_angle_deg(self, t_s: float) -> float:
         """atan(dVy/dVx) of the vehicle-frame delta-V accumulated up to t_s, in degrees (PDOF
         sign convention): the one constant angle the approximation of ablation (b) uses."""

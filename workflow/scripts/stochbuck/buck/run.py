@@ -413,12 +413,13 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     status = "ok"
     last_loads = None
     n_steps = motion.n_steps
+    gravity = motion.gravity_history(g)
     try:
         for k in range(n_steps):
             t = k * dt
             yaw = motion.yaw_rad[k]
             frame.set_yaw(yaw)
-            client.setGravity(*motion.gravity_sim(k, g))
+            client.setGravity(*gravity[k])
             if k % n_int == 0 and (interior.has_intrusion or motion.yaw_rad[k] != 0.0 or k == 0):
                 frac = motion.crush_fraction[k]
                 interior.update(frame, motion.yaw_rate_radps[k], frac)
