@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from stochbuck.ablation import NFR_FLOOR, VARIANT_LABELS, VARIANTS
+from stochbuck.risk_plots import rib_pair_bars
 
 
 def plot_error_vs_yaw(runs: pd.DataFrame, path: str | Path, nfr_floor: float = NFR_FLOOR) -> str:
@@ -73,35 +74,20 @@ def plot_rib_change(change: pd.DataFrame, path: str | Path, variant: str = "no_y
     for column in ("inboard", "outboard"):
         if column not in change.columns:
             raise ValueError(f"rib-change table is missing column {column!r}")
-    levels = change.index.to_numpy()
-    width = 0.4
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    ax.bar(levels - width / 2, change["inboard"], width, label="inboard (vehicle centre)")
-    ax.bar(levels + width / 2, change["outboard"], width, label="outboard (door side)")
-    ax.axhline(0.0, color="black", linewidth=0.8)
-    ax.set_xticks(levels)
     values = change[["inboard", "outboard"]].to_numpy(dtype=float)
     top = float(np.nanmax(np.abs(values), initial=0.0))
     top = top if top > 0.0 else 0.01
-    ax.set_ylim(-1.4 * top, 1.4 * top)
-    ax.set_xlabel("rib level (-)")
-    ax.set_ylabel("mean change in fracture probability (-)")
-    ax.set_title(f"Per-rib change in fracture probability, {VARIANT_LABELS[variant]}")
     total_in, total_out = float(np.nansum(values[:, 0])), float(np.nansum(values[:, 1]))
-    ax.text(
-        0.98,
-        0.03,
-        f"sum inboard: {total_in:+.3f}\nsum outboard: {total_out:+.3f}",
-        transform=ax.transAxes,
-        ha="right",
-        va="bottom",
-        bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.8},
+    rib_pair_bars(
+        change,
+        path,
+        ylabel="mean change in fracture probability (-)",
+        title=f"Per-rib change in fracture probability, {VARIANT_LABELS[variant]}",
+        ylim=(-1.4 * top, 1.4 * top),
+        totals_text=f"sum inboard: {total_in:+.3f}\nsum outboard: {total_out:+.3f}",
+        totals_at_top=False,
+        zero_line=True,
     )
-    ax.legend(loc="upper left")
-    ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
     n_samples = change.attrs.get("n_samples")
     over = f" over {n_samples} samples" if n_samples is not None else ""
     return (

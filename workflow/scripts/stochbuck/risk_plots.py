@@ -67,33 +67,39 @@ def plot_weibull_fit(
     )
 
 
-def plot_rib_probabilities(mean_df: pd.DataFrame, age_years: float, path: str | Path) -> str:
-    """Thesis Figure 38: mean fracture probability per rib level, inboard vs outboard."""
-    for column in ("inboard", "outboard"):
-        if column not in mean_df.columns:
-            raise ValueError(f"rib-probability table is missing column {column!r}")
-    levels = mean_df.index.to_numpy()
-    total_in = float(mean_df["inboard"].sum())
-    total_out = float(mean_df["outboard"].sum())
+def rib_pair_bars(
+    table: pd.DataFrame,
+    path: str | Path,
+    *,
+    ylabel: str,
+    title: str,
+    ylim: tuple[float, float],
+    totals_text: str,
+    totals_at_top: bool = True,
+    zero_line: bool = False,
+) -> None:
+    """Inboard vs outboard bars per rib level (`table` indexed by level, columns inboard and
+    outboard, checked by the caller) with a totals box; shared by Figure 38 and the ablation's
+    Figure 30 analog."""
+    levels = table.index.to_numpy()
     width = 0.4
-
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    ax.bar(levels - width / 2, mean_df["inboard"], width, label="inboard (vehicle centre)")
-    ax.bar(levels + width / 2, mean_df["outboard"], width, label="outboard (door side)")
+    ax.bar(levels - width / 2, table["inboard"], width, label="inboard (vehicle centre)")
+    ax.bar(levels + width / 2, table["outboard"], width, label="outboard (door side)")
+    if zero_line:
+        ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xticks(levels)
-    # Headroom so the legend and the totals box never hide a bar.
-    top = float(np.nanmax(mean_df[["inboard", "outboard"]].to_numpy(), initial=0.0))
-    ax.set_ylim(0.0, 1.35 * top if top > 0.0 else 1.0)
+    ax.set_ylim(*ylim)
     ax.set_xlabel("rib level (-)")
-    ax.set_ylabel("mean fracture probability (-)")
-    ax.set_title(f"Mean rib fracture probability per rib, {age_years:g}-year-old occupant")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.text(
         0.98,
-        0.97,
-        f"sum inboard: {total_in:.2f}\nsum outboard: {total_out:.2f}",
+        0.97 if totals_at_top else 0.03,
+        totals_text,
         transform=ax.transAxes,
         ha="right",
-        va="top",
+        va="top" if totals_at_top else "bottom",
         bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.8},
     )
     ax.legend(loc="upper left")
@@ -101,6 +107,25 @@ def plot_rib_probabilities(mean_df: pd.DataFrame, age_years: float, path: str | 
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
+
+
+def plot_rib_probabilities(mean_df: pd.DataFrame, age_years: float, path: str | Path) -> str:
+    """Thesis Figure 38: mean fracture probability per rib level, inboard vs outboard."""
+    for column in ("inboard", "outboard"):
+        if column not in mean_df.columns:
+            raise ValueError(f"rib-probability table is missing column {column!r}")
+    total_in = float(mean_df["inboard"].sum())
+    total_out = float(mean_df["outboard"].sum())
+    # Headroom so the legend and the totals box never hide a bar.
+    top = float(np.nanmax(mean_df[["inboard", "outboard"]].to_numpy(), initial=0.0))
+    rib_pair_bars(
+        mean_df,
+        path,
+        ylabel="mean fracture probability (-)",
+        title=f"Mean rib fracture probability per rib, {age_years:g}-year-old occupant",
+        ylim=(0.0, 1.35 * top if top > 0.0 else 1.0),
+        totals_text=f"sum inboard: {total_in:.2f}\nsum outboard: {total_out:.2f}",
+    )
     n_samples = mean_df.attrs.get("n_samples")
     over = f" over {n_samples} samples" if n_samples is not None else ""
     return (
