@@ -142,20 +142,11 @@ def choose_subset(peaks: pd.DataFrame, n_samples: int, seed: int) -> tuple[np.nd
     return chosen, summary
 
 
-def _motion(sample: dict, basis, solver: dict, t_s: float):
-    from .buck.kinematics import buck_motion, end_time_s
-
-    dt = float(solver["time_step_s"])
-    t_end = end_time_s(float(sample["duration_ms"]), solver)
-    complete = {k: v for k, v in sample.items() if k != "pulse_angle_deg"}
-    return buck_motion(complete, basis, dt, max(t_end, t_s + dt)), dt
-
-
 def yaw_at_time_deg(sample: dict, basis, solver: dict, t_s: float) -> float:
     """Yaw angle (deg, + = nose to the left) of a sample's complete boundary condition at t_s."""
-    motion, dt = _motion(sample, basis, solver, t_s)
-    k = int(np.clip(round(t_s / dt), 0, motion.n_steps))
-    return float(np.degrees(motion.yaw_rad[k]))
+    from .buck.kinematics import complete_motion
+
+    return complete_motion(sample, basis, solver, t_s).yaw_deg(t_s)
 
 
 def subset_table(
@@ -163,7 +154,7 @@ def subset_table(
 ) -> pd.DataFrame:
     """Design rows of the subset (sorted by sample) with, from the complete run: the time of peak
     chest load, the yaw angle then and the constant vehicle-frame pulse angle of ablation (b)."""
-    from .buck.kinematics import constant_pulse_angle_deg
+    from .buck.kinematics import complete_motion
 
     ids = np.sort(np.asarray(sample_ids, dtype=np.int64))
     design = samples.set_index("sample")
@@ -184,8 +175,9 @@ def subset_table(
     yaw, angle = [], []
     for record, t_ms in zip(rows.to_dict("records"), peak_ms):
         t_s = t_ms * 1e-3
-        yaw.append(yaw_at_time_deg(record, basis, solver, t_s))
-        angle.append(constant_pulse_angle_deg(record, basis, solver, t_s))
+        motion = complete_motion(record, basis, solver, t_s)  # one build for both readings
+        yaw.append(motion.yaw_deg(t_s))
+        angle.append(motion.vehicle_pulse_angle_deg(t_s))
     rows["peak_chest_load_ms"] = peak_ms
     rows["yaw_at_peak_deg"] = yaw
     rows["pulse_angle_deg"] = angle

@@ -72,6 +72,11 @@ class BuckMotion:
         gx, gy = -(c * ax - s * ay), -(s * ax + c * ay)
         return [(x, y, -g_mps2) for x, y in zip(gx.tolist(), gy.tolist())]
 
+    def yaw_deg(self, t_s: float) -> float:
+        """Yaw angle at t_s (deg, + = nose to the left), at the nearest step."""
+        k = int(np.clip(round(t_s / (self.t_s[1] - self.t_s[0])), 0, self.n_steps))
+        return float(np.degrees(self.yaw_rad[k]))
+
     def vehicle_pulse_angle_deg(self, t_s: float) -> float:
         """atan(dVy/dVx) of the vehicle-frame delta-V accumulated up to t_s, in degrees (PDOF
         sign convention): the one constant angle the approximation of ablation (b) uses."""
@@ -155,11 +160,16 @@ def ip_beam(profile: dict, intrusion_m: float):
     return (lambda y: float(np.polyval(coeffs, y))), (lambda y: float(np.polyval(slope, y)))
 
 
-def constant_pulse_angle_deg(sample: dict, basis, solver: dict, t_s: float) -> float:
-    """The vehicle-frame angle atan(dVy/dVx) of a sample's complete boundary condition at t_s
-    (ablation b takes it at the time of peak chest load)."""
+def complete_motion(sample: dict, basis, solver: dict, t_s: float) -> BuckMotion:
+    """A sample's motion under the complete boundary condition (any `pulse_angle_deg` dropped),
+    long enough to read it at t_s."""
     dt = float(solver["time_step_s"])
     t_end = end_time_s(_required(sample, "duration_ms"), solver)
     complete = {k: v for k, v in sample.items() if k != "pulse_angle_deg"}
-    motion = buck_motion(complete, basis, dt, max(t_end, t_s + dt))
-    return motion.vehicle_pulse_angle_deg(t_s)
+    return buck_motion(complete, basis, dt, max(t_end, t_s + dt))
+
+
+def constant_pulse_angle_deg(sample: dict, basis, solver: dict, t_s: float) -> float:
+    """The vehicle-frame angle atan(dVy/dVx) of a sample's complete boundary condition at t_s
+    (ablation b takes it at the time of peak chest load)."""
+    return complete_motion(sample, basis, solver, t_s).vehicle_pulse_angle_deg(t_s)
