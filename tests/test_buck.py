@@ -220,7 +220,12 @@ def test_pulse_direction_stays_fixed_on_the_ground_while_the_buck_yaws(catalogue
     k = int(np.argmax(motion.decel_mps2))
     assert motion.yaw_rad[k] > np.radians(0.5)
     for i in (0, k // 2, k, motion.n_steps - 1):
-        assert np.allclose(history[i], motion.gravity_sim(i, 9.81), rtol=0, atol=1e-9)
+        # step by step: a_H in buck axes at theta = PDOF + yaw, turned into the ground frame
+        a, theta, yaw = motion.decel_mps2[i], motion.pdof_rad + motion.yaw_rad[i], motion.yaw_rad[i]
+        a_buck = np.array([-a * np.cos(theta), a * np.sin(theta)])
+        rot = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        expected = (*(-(rot @ a_buck)), -9.81)
+        assert np.allclose(history[i], expected, rtol=0, atol=1e-9)
     gx, gy, _ = history[k]
     # g - a_H points along -a_H: at -PDOF in the ground frame, whatever the yaw
     assert np.degrees(np.arctan2(gy, gx)) == pytest.approx(30.0, abs=1e-6)

@@ -44,29 +44,17 @@ class BuckMotion:
     def n_steps(self) -> int:
         return self.t_s.size - 1
 
-    def angle_vehicle_rad(self, k: int) -> float:
-        """Pulse angle in vehicle axes at step k (PDOF sign convention, - = near side)."""
+    def vehicle_angles_rad(self) -> np.ndarray:
+        """Pulse angle in vehicle axes at every step (PDOF sign convention, - = near side)."""
         if self.constant_angle_rad is not None:
-            return self.constant_angle_rad
-        return self.pdof_rad + self.yaw_rad[k]
-
-    def accel_buck(self, k: int) -> np.ndarray:
-        """H-point acceleration in buck axes (m/s^2): rearward and to the right for near side."""
-        a, theta = self.decel_mps2[k], self.angle_vehicle_rad(k)
-        return np.array([-a * np.cos(theta), a * np.sin(theta), 0.0])
-
-    def gravity_sim(self, k: int, g_mps2: float) -> np.ndarray:
-        """Apparent gravity in the simulation frame: g - R_z(yaw) a_H."""
-        c, s = np.cos(self.yaw_rad[k]), np.sin(self.yaw_rad[k])
-        ax, ay, _ = self.accel_buck(k)
-        return np.array([-(c * ax - s * ay), -(s * ax + c * ay), -g_mps2])
+            return np.full(self.t_s.size, self.constant_angle_rad)
+        return self.pdof_rad + self.yaw_rad
 
     def gravity_history(self, g_mps2: float) -> list[tuple[float, float, float]]:
-        """gravity_sim for every step at once (the step loop reads one tuple per step)."""
-        if self.constant_angle_rad is not None:
-            theta = np.full(self.t_s.size, self.constant_angle_rad)
-        else:
-            theta = self.pdof_rad + self.yaw_rad
+        """Apparent gravity g - R_z(yaw) a_H in the simulation frame, one tuple per step (the
+        step loop reads one per step); a_H = decel * (-cos theta, sin theta) in buck axes is
+        rearward and to the right for a near-side pulse."""
+        theta = self.vehicle_angles_rad()
         ax, ay = -self.decel_mps2 * np.cos(theta), self.decel_mps2 * np.sin(theta)
         c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
         gx, gy = -(c * ax - s * ay), -(s * ax + c * ay)
@@ -82,16 +70,13 @@ class BuckMotion:
         sign convention): the one constant angle the approximation of ablation (b) uses."""
         dt = self.t_s[1] - self.t_s[0]
         k = int(np.clip(round(t_s / dt), 1, self.n_steps))
-        if self.constant_angle_rad is not None:
-            theta = np.full(k + 1, self.constant_angle_rad)
-        else:
-            theta = self.pdof_rad + self.yaw_rad[: k + 1]
+        theta = self.vehicle_angles_rad()[: k + 1]
         a = self.decel_mps2[: k + 1]
         fx, fy = a * np.cos(theta), a * np.sin(theta)
         dvx = 0.5 * float(np.sum(fx[1:] + fx[:-1])) * dt
         dvy = 0.5 * float(np.sum(fy[1:] + fy[:-1])) * dt
         if dvx == 0.0 and dvy == 0.0:
-            return float(np.degrees(self.angle_vehicle_rad(0)))
+            return float(np.degrees(theta[0]))
         return float(np.degrees(np.arctan2(dvy, dvx)))
 
 
