@@ -176,8 +176,7 @@ def test_frontal_row_follows_the_published_row(reduced_doe):
     that row in the reduced grid lie within an RMSE of 0.15 of the thesis' values. (The oblique
     rows do not yet; the full table and why are in docs/calibration.md.)"""
     _, (_, doe) = reduced_doe
-    model = mech.layout_table(doe, "p_ais3", 30.0)
-    cells = [(p, v) for (p, v) in mech.PUBLISHED_AIS3_AGE30 if p == -15.0 and v in model.columns]
-    assert len(cells) >= 2
-    err = [model.loc[p, v] - mech.PUBLISHED_AIS3_AGE30[(p, v)] for p, v in cells]
-    assert np.sqrt(np.mean(np.square(err))) <= 0.15
+    comparison = mech.published_comparison(doe)
+    frontal = comparison[comparison["pdof_deg"] == -15.0]
+    assert len(frontal) >= 2
+    assert mech.rmse_covered(frontal) <= 0.15

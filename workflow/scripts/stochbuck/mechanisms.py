@@ -236,9 +236,12 @@ def rmse_vs_published(doe: pd.DataFrame) -> float:
     NaN if any published cell has no finite model value (a failed run must not shrink the
     error by leaving the comparison); a published cell missing from the table raises KeyError.
     """
-    model = layout_table(doe, "p_ais3", 30.0)
-    err = np.array([float(model.loc[p, v]) - r for (p, v), r in PUBLISHED_AIS3_AGE30.items()])
-    return float(np.sqrt(np.mean(np.square(err))))
+    comparison = published_comparison(doe, 30.0)
+    if len(comparison) < len(PUBLISHED_AIS3_AGE30):
+        covered = set(zip(comparison["pdof_deg"], comparison["delta_v_kmh"]))
+        missing = sorted(set(PUBLISHED_AIS3_AGE30) - covered)
+        raise KeyError(f"DOE table has no age-30 row for published cell(s) {missing[:5]}")
+    return rmse_covered(comparison)
 
 
 def _fmt(value, digits: int) -> str:
