@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .world import KN, MM, quat_from_matrix, rot_y, rot_z
+from .world import KN, MM, quat_from_matrix, rot_y
 
 
 @dataclass
@@ -258,22 +258,12 @@ class Interior:
     def body(self, name: str) -> int:
         return self.by_name[name].body
 
-    def part_pose(self, part: Part, frac: float):
-        """Buck-frame pose of a part at crush fraction frac."""
-        if part.intrusion == "ip":
-            y_c = part.centre[1]
-            rot = rot_z(frac * self.ip_slope(y_c)) @ part.rot
-            centre = part.centre - np.array([frac * self.ip_u(y_c), 0.0, 0.0])
-            return centre, rot
-        if part.intrusion == "floor":
-            return part.centre - np.array([frac * self.floor_intrusion_m, 0.0, 0.0]), part.rot
-        return part.centre, part.rot
-
     def update(self, frame, yaw_rate: float, frac: float) -> None:
         """Pose and velocity of every part at the frame's yaw and crush fraction frac.
 
-        Same transform as part_pose + frame.to_sim, in plain floats with precomputed per-part
-        intrusion (the step loop calls this every few steps for a dozen parts).
+        Buck-frame pose: the centre moved rearward by frac x its intrusion (IP parts also turn
+        about z by frac x the beam slope), then R_z(yaw) about the frame's axis; plain floats with
+        the per-part intrusion precomputed (the step loop calls this every few steps).
         """
         reset_pose, reset_vel = (
             self.client.resetBasePositionAndOrientation,
