@@ -342,8 +342,8 @@ def test_ablation_target_end_to_end(ablation_workdir):
     assert "Table 9" in (out / "table9_relative_error.md").read_text()
     change = pd.read_csv(out / "rib_probability_change.csv")
     assert len(change) == 3 * 12
-    for figure in ("fig28_error_vs_yaw.png", "fig30_rib_change_no_yaw.png"):
-        assert (out / figure).stat().st_size > 10_000
+    for figure in ("fig28_ablation_error_vs_yaw.png", "fig30_ablation_rib_change_no_yaw.png"):
+        assert (ablation_workdir / "results/figures" / figure).stat().st_size > 10_000
     for log in ("subset", "summary", "gather_no_yaw"):
         assert (ablation_workdir / "logs/ablation" / f"{log}.log").stat().st_size > 0
     # nothing left to do

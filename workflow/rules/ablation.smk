@@ -89,12 +89,12 @@ rule ablation_summary:
         markdown="results/ablation/table9_relative_error.md",
         rib_change="results/ablation/rib_probability_change.csv",
         fig28=report(
-            "results/ablation/fig28_error_vs_yaw.png",
+            "results/figures/fig28_ablation_error_vs_yaw.png",
             caption="../report/ablation_fig28_error_vs_yaw.rst",
             category="Boundary-condition ablation",
         ),
         fig30=report(
-            "results/ablation/fig30_rib_change_no_yaw.png",
+            "results/figures/fig30_ablation_rib_change_no_yaw.png",
             caption="../report/ablation_fig30_rib_change_no_yaw.rst",
             category="Boundary-condition ablation",
         ),
