@@ -1,0 +1,153 @@
+"""Bounded calibration search (issue 4 item 5): search space, design, resumable runs, summary."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from stochbuck import calibration_search as cs
+from stochbuck.settings import load_yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SPACE = REPO / "config" / "calibration_search.yaml"
+
+
+@pytest.fixture(scope="module")
+def configs():
+    return load_yaml(REPO / "config" / "buck.yaml"), load_yaml(REPO / "config" / "ribcage.yaml")
+
+
+@pytest.fixture(scope="module")
+def space(configs):
+    return cs.load_search_space(SPACE, *configs)
+
+
+def _write_space(tmp_path, parameters, constraints=None) -> Path:
+    path = tmp_path / "space.yaml"
+    path.write_text(yaml.safe_dump({"parameters": parameters, "constraints": constraints or {}}))
+    return path
+
+
+def test_repo_search_space_resolves_against_the_configs(space):
+    params, constraints = space
+    names = {p.name for p in params}
+    assert {"arm_rest_protrusion_mm", "spine_twist_range_rad", "cortical_thickness_scale"} <= names
+    twist = next(p for p in params if p.name == "spine_twist_range_rad")
+    # one number for both spine joints' axial twist (3rd entry of `range`)
+    assert [t.key for t in twist.targets] == [
+        ("occupant", "joints", "lumbar", "range", 2),
+        ("occupant", "joints", "thoracic", "range", 2),
+    ]
+    assert [c.parameter for c in constraints] == ["cortical_thickness_scale"]
+
+
+def test_bad_search_space_names_the_offending_entry(tmp_path, configs):
+    bad_key = {"x": {"bounds": [1, 2], "targets": [{"file": "buck", "key": "interior.nope"}]}}
+    with pytest.raises(ValueError, match=r"parameters\.x.*'interior\.nope' not found"):
+        cs.load_search_space(_write_space(tmp_path, bad_key), *configs)
+    wide = {
+        "c": {
+            "bounds": [0.1, 1.0],
+            "targets": [
+                {"file": "ribcage", "key": "free_parameters.cortical_thickness_scale.nominal"}
+            ],
+        }
+    }
+    with pytest.raises(ValueError, match="documented bounds.*cortical_thickness_scale"):
+        cs.load_search_space(_write_space(tmp_path, wide), *configs)
+    flipped = {"y": {"bounds": [2, 1], "targets": [{"file": "buck", "key": "solver.time_step_s"}]}}
+    with pytest.raises(ValueError, match=r"parameters\.y\.bounds"):
+        cs.load_search_space(_write_space(tmp_path, flipped), *configs)
+    ok = {"y": {"bounds": [1, 2], "targets": [{"file": "buck", "key": "solver.time_step_s"}]}}
+    with pytest.raises(ValueError, match="constraints.k.parameter 'z'"):
+        cs.load_search_space(
+            _write_space(tmp_path, ok, {"k": {"parameter": "z", "range": [1, 2]}}), *configs
+        )
+
+
+def test_design_is_a_seeded_latin_hypercube_inside_the_bounds(space):
+    params, _ = space
+    a, b = cs.design(params, 20, seed=3), cs.design(params, 20, seed=3)
+    pd.testing.assert_frame_equal(a, b)
+    assert not a.equals(cs.design(params, 20, seed=4))
+    for p in params:
+        col = a[p.name]
+        assert col.between(p.low, p.high).all()
+        # Latin hypercube: exactly one point in each of the 20 equal strata of every parameter
+        strata = np.floor((col - p.low) / (p.high - p.low) * 20).astype(int)
+        assert sorted(strata) == list(range(20))
+
+
+def test_apply_writes_every_target_with_its_offset_and_keeps_the_inputs(space, configs):
+    params, _ = space
+    buck, cage = configs
+    point = {p.name: p.low for p in params} | {
+        "arm_rest_top_mm": 333.0,
+        "spine_twist_range_rad": 0.2,
+    }
+    new_buck, new_cage = cs.apply(params, point, buck, cage)
+    assert new_buck["interior"]["arm_rest"]["z_range_mm"] == [253.0, 333.0]
+    assert new_buck["occupant"]["joints"]["lumbar"]["range"][2] == 0.2
+    assert new_buck["occupant"]["joints"]["thoracic"]["range"][2] == 0.2
+    assert new_cage["free_parameters"]["cortical_thickness_scale"]["nominal"] == 0.7
+    assert buck["interior"]["arm_rest"]["z_range_mm"] != [253.0, 333.0]  # inputs untouched
+    assert cage["free_parameters"]["cortical_thickness_scale"]["nominal"] == 1.0
+
+
+def test_run_search_resumes_keeps_failures_and_refuses_another_design(tmp_path, space, configs):
+    params, constraints = space
+    points = cs.design(params, 6, seed=1)
+    calls = []
+
+    def objective(buck, cage):
+        x = buck["interior"]["arm_rest"]["protrusion_mm"]
+        calls.append(x)
+        if len(calls) == 2:
+            raise RuntimeError("cage unstable")
+        scale = cage["free_parameters"]["cortical_thickness_scale"]["nominal"]
+        return {"rmse": abs(x - 80.0) / 100.0 + abs(scale - 1.0), "n_failed": 0}
+
+    out = tmp_path / "search.csv"
+    first = cs.run_search(params, points.iloc[:4], objective, out, *configs)
+    assert len(first) == 4 and len(calls) == 4
+    assert first["status"].iloc[1] == "error: RuntimeError: cage unstable"
+    assert np.isnan(first["rmse"].iloc[1])
+    # rerun with the whole design: the four done points are not evaluated again
+    full = cs.run_search(params, points, objective, out, *configs)
+    assert len(full) == 6 and len(calls) == 6
+    np.testing.assert_allclose(full[[p.name for p in params]].to_numpy(), points.to_numpy())
+    with pytest.raises(ValueError, match="points differ from this design"):
+        cs.run_search(params, cs.design(params, 6, seed=2), objective, out, *configs)
+
+    summary = cs.summarise(full, params, constraints)
+    ok = full[np.isfinite(full["rmse"])]
+    assert summary["n_points"] == 6 and summary["n_evaluated"] == 5
+    assert summary["best"]["rmse"] == ok["rmse"].min()
+    # seed 1 puts point 0 (cortical 0.988) alone inside the constraint's 0.95-1.05
+    inside = ok[ok["cortical_thickness_scale"].between(0.95, 1.05)]
+    assert list(inside.index) == [0]
+    assert summary["constrained"]["cortical_thickness_near_nominal"].name == 0
+    assert set(summary["spearman"]) == {p.name for p in params}
+
+
+def test_script_scores_real_doe_points(tmp_path):
+    """Two points on the 2 x 2 sub-grid through buck, rib cage and risk."""
+    out = tmp_path / "search.csv"
+    env = dict(os.environ, PYTHONPATH=str(REPO / "workflow" / "scripts"))
+    cmd = [sys.executable, "workflow/scripts/calibration_search.py", "--quick", "--points", "2"]
+    subprocess.run(cmd + ["--out", str(out)], cwd=REPO, check=True, env=env, capture_output=True)
+    rows = pd.read_csv(out, index_col="point")
+    assert list(rows.index) == [0, 1]
+    assert (rows["status"] == "ok").all() and (rows["n_cells"] == 4).all()
+    cells = rows[["p_ais3_-15_40", "p_ais3_-15_60", "p_ais3_-45_40", "p_ais3_-45_60"]]
+    assert cells.notna().all().all() and cells.apply(lambda c: c.between(0, 1)).all().all()
+    assert np.isfinite(rows["rmse"]).all()
+    # risk rises with delta-V at -15 deg in both points (the DOE's monotonic trend)
+    assert (rows["p_ais3_-15_60"] >= rows["p_ais3_-15_40"]).all()

@@ -1,0 +1,162 @@
+"""Bounded Latin-hypercube search of the phase-5 calibration parameters.
+
+Run from the repo root:
+
+    python workflow/scripts/calibration_search.py [--points 200] [--seed 1] [--jobs 2]
+
+Every point of a Latin hypercube over config/calibration_search.yaml (physical bounds of the
+side-structure pads, the spine's axial twist and the rib cage's free parameters) runs the
+phase-5 DOE of calibrate_ribcage.py (20 cells, nominal parameters) and is scored by the RMSE of
+its 30-year-old AIS3+ table against the published one. Rows go to results/calibration/search.csv
+as they finish (rerunning resumes; a failed point is kept with its status). The report,
+docs/calibration_search.md, gives the current configs' RMSE, the best point overall and inside
+each constraint, and each parameter's rank correlation with the RMSE. The configs are not
+changed: which values to take stays a modelling decision (docs/calibration.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import calibrate_ribcage as cal  # noqa: E402
+
+from stochbuck import calibration_search as cs  # noqa: E402
+from stochbuck import mechanisms as mech  # noqa: E402
+from stochbuck.settings import load_yaml  # noqa: E402
+
+SPACE = Path("config/calibration_search.yaml")
+OUT = Path("results/calibration/search.csv")
+DOC = Path("docs/calibration_search.md")
+
+
+def cell_column(pdof: float, dv: float) -> str:
+    return f"p_ais3_{pdof:g}_{dv:g}"
+
+
+def make_objective(grid: pd.DataFrame, jobs: int):
+    def objective(buck: dict, cage: dict) -> dict:
+        with tempfile.TemporaryDirectory() as tmp:
+            buck_path, cage_path = Path(tmp, "buck.yaml"), Path(tmp, "ribcage.yaml")
+            buck_path.write_text(yaml.safe_dump(buck))
+            cage_path.write_text(yaml.safe_dump(cage))
+            peaks, doe = cal.run(grid, jobs, buck_path, cage_path)
+        table = mech.layout_table(doe, "p_ais3", 30.0)
+        n_failed = int((peaks["status"] != "ok").sum())
+        # over the published cells the grid covers (all 20 in the full DOE); NaN if one failed
+        comparison = mech.published_comparison(doe, 30.0)
+        out = {"rmse": mech.rmse_covered(comparison), "n_cells": len(comparison)}
+        out["n_failed"] = n_failed
+        onset = cal.mechanism_onset(doe)
+        out["mechanism_ii_from_pdof_at_40_kmh"] = onset.get(40.0, np.nan)
+        out["mechanism_ii_from_pdof_at_80_kmh"] = onset.get(80.0, np.nan)
+        for pdof, dv in mech.PUBLISHED_AIS3_AGE30:
+            value = table.loc[pdof, dv] if pdof in table.index and dv in table.columns else np.nan
+            out[cell_column(pdof, dv)] = float(value)
+        return out
+
+    return objective
+
+
+def _cell_table(row: pd.Series) -> str:
+    model = mech.published_table() * np.nan
+    for pdof, dv in mech.PUBLISHED_AIS3_AGE30:
+        model.loc[pdof, dv] = row[cell_column(pdof, dv)]
+    return mech.markdown_table(model)
+
+
+def _values(row: pd.Series, params) -> str:
+    return ", ".join(f"{p.name} {row[p.name]:.3g}" for p in params)
+
+
+def document(results, params, constraints, current: dict, args) -> str:
+    s = cs.summarise(results, params, constraints)
+    out = ["# Phase-5 calibration: bounded parameter search\n\n",
+           "Written by `python workflow/scripts/calibration_search.py "
+           f"--points {args.points} --seed {args.seed}` (do not edit by hand). Each point runs "
+           "the 20-cell DOE of `calibrate_ribcage.py` (nominal parameters, age 30, AIS3+) and is "
+           "scored by the RMSE against the published table (target <= 0.15). Search space: "
+           f"`{SPACE}`. The configs were not changed by the search.\n\n",
+           "## Search space\n\n| parameter | bounds | written to | why |\n|---|---|---|---|\n"]  # fmt: skip
+    for p in params:
+        keys = "<br>".join(
+            f"`{t.file}.yaml: {'.'.join(str(k) for k in t.key)}`"
+            + (f" {t.offset:+g}" if t.offset else "")
+            for t in p.targets
+        )
+        out.append(f"| {p.name} | {p.low:g}-{p.high:g} | {keys} | {p.why} |\n")
+    ok = results[np.isfinite(results["rmse"])]
+    out.append(
+        f"\n## Result\n\n{s['n_points']} points, {s['n_evaluated']} with every published cell "
+        f"run. Current configs: **RMSE {current['rmse']:.3f}**.\n\n"
+    )
+    if s["best"] is not None:
+        b = s["best"]
+        out.append(f"Best point: **RMSE {b['rmse']:.3f}** ({_values(b, params)}).\n\n")
+        out.append(_cell_table(b))
+    for c in constraints:
+        best = s["constrained"][c.name]
+        out.append(f"\nInside `{c.name}` ({c.parameter} {c.low:g}-{c.high:g}; {c.why}): ")
+        if best is None:
+            out.append("no evaluated point.\n")
+        else:
+            n_in = int(ok[c.parameter].between(c.low, c.high).sum())
+            out.append(
+                f"{n_in} points, best **RMSE {best['rmse']:.3f}** ({_values(best, params)}).\n"
+            )
+    out.append("\nRank correlation (Spearman) of each parameter with the RMSE (negative: larger "
+               "values fit better):\n\n| parameter | rho |\n|---|---|\n")  # fmt: skip
+    for name, rho in s["spearman"].items():
+        out.append(f"| {name} | {rho:+.2f} |\n")
+    cols = ["rmse", "n_failed"] + [p.name for p in params]
+    out.append("\n## Ten best points\n\n| point | " + " | ".join(cols) + " |\n")
+    out.append("|---" * (len(cols) + 1) + "|\n")
+    for i, r in ok.sort_values("rmse").head(10).iterrows():
+        out.append(f"| {i} | " + " | ".join(f"{r[c]:.3g}" for c in cols) + " |\n")
+    failed = results[~np.isfinite(results["rmse"])]
+    if len(failed):
+        out.append(f"\n{len(failed)} points left a published cell without a result "
+                   "(cage unstable or an error; kept in the CSV with their status).\n")  # fmt: skip
+    return "".join(out)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=200, help="Latin-hypercube points")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes per DOE")
+    parser.add_argument("--space", type=Path, default=SPACE)
+    parser.add_argument("--out", type=Path, default=OUT, help="results CSV (resumed if present)")
+    parser.add_argument("--doc", type=Path, default=DOC)
+    parser.add_argument("--quick", action="store_true", help="2 x 2 sub-grid (smoke run)")
+    args = parser.parse_args(argv)
+    buck, cage = load_yaml(cal.BUCK_CONFIG), load_yaml(cal.RIBCAGE_CONFIG)
+    params, constraints = cs.load_search_space(args.space, buck, cage)
+    if args.quick:
+        grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))
+    else:
+        grid = mech.doe_grid()
+    objective = make_objective(grid, max(1, args.jobs))
+    current = objective(buck, cage)
+    print(f"current configs: RMSE {current['rmse']:.3f}", flush=True)
+    points = cs.design(params, args.points, args.seed)
+    results = cs.run_search(params, points, objective, args.out, buck, cage)
+    best = cs.summarise(results, params, constraints)["best"]
+    if best is not None:
+        print(f"best of {len(results)}: RMSE {best['rmse']:.3f} ({_values(best, params)})")
+    if not args.quick:
+        args.doc.write_text(document(results, params, constraints, current, args))
+        print(f"wrote {args.doc}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
