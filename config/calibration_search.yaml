@@ -6,6 +6,16 @@
 # the documented physical ranges (docs/calibration.md, docs/ribcage.md); the rib-cage free
 # parameters must also lie inside ribcage.yaml's own `bounds`.
 parameters:
+  door_trim_y_mm:
+    bounds: [360.0, 420.0]
+    why: driver centreline to door trim, derived 390 mm for a medium car (W3/2 - W20, Macey & Wardle); +-30 mm across car sizes; the arm rest moves with the trim
+    targets:
+      - {file: buck, key: interior.door.y_trim_mm}
+  d_ring_z_mm:
+    bounds: [570.0, 670.0]
+    why: D-ring height above the H-point, 620 mm chosen; +-50 mm is a typical height-adjuster travel
+    targets:
+      - {file: buck, key: belt.d_ring_mm.2}
   arm_rest_protrusion_mm:
     bounds: [50.0, 100.0]
     why: production door arm rests stand ~5-10 cm proud of the trim

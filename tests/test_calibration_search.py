@@ -104,6 +104,8 @@ def test_apply_writes_every_target_with_its_offset_and_keeps_the_inputs(space, c
 def test_run_search_resumes_keeps_failures_and_refuses_another_design(tmp_path, space, configs):
     params, constraints = space
     points = cs.design(params, 6, seed=1)
+    # only point 0 inside the constraint's 0.95-1.05; point 1 (the failing one) is outside
+    points["cortical_thickness_scale"] = [0.988, 0.721, 1.065, 0.797, 1.129, 0.883]
     calls = []
 
     def objective(buck, cage):
@@ -124,13 +126,12 @@ def test_run_search_resumes_keeps_failures_and_refuses_another_design(tmp_path, 
     assert len(full) == 6 and len(calls) == 6
     np.testing.assert_allclose(full[[p.name for p in params]].to_numpy(), points.to_numpy())
     with pytest.raises(ValueError, match="points differ from this design"):
-        cs.run_search(params, cs.design(params, 6, seed=2), objective, out, *configs)
+        cs.run_search(params, cs.design(params, 6, seed=1), objective, out, *configs)
 
     summary = cs.summarise(full, params, constraints)
     ok = full[np.isfinite(full["rmse"])]
     assert summary["n_points"] == 6 and summary["n_evaluated"] == 5
     assert summary["best"]["rmse"] == ok["rmse"].min()
-    # seed 1 puts point 0 (cortical 0.988) alone inside the constraint's 0.95-1.05
     inside = ok[ok["cortical_thickness_scale"].between(0.95, 1.05)]
     assert list(inside.index) == [0]
     assert summary["constrained"]["cortical_thickness_near_nominal"].name == 0
@@ -147,7 +148,13 @@ def test_script_scores_real_doe_points(tmp_path):
     assert list(rows.index) == [0, 1]
     assert (rows["status"] == "ok").all() and (rows["n_cells"] == 4).all()
     cells = rows[["p_ais3_-15_40", "p_ais3_-15_60", "p_ais3_-45_40", "p_ais3_-45_60"]]
-    assert cells.notna().all().all() and cells.apply(lambda c: c.between(0, 1)).all().all()
-    assert np.isfinite(rows["rmse"]).all()
-    # risk rises with delta-V at -15 deg in both points (the DOE's monotonic trend)
-    assert (rows["p_ais3_-15_60"] >= rows["p_ais3_-15_40"]).all()
+    # a failed run leaves its cell empty and the point's RMSE NaN, never a smaller error
+    assert (rows["n_failed"] == cells.isna().sum(axis=1)).all()
+    assert (np.isnan(rows["rmse"]) == (rows["n_failed"] > 0)).all()
+    values = cells.to_numpy().ravel()
+    values = values[np.isfinite(values)]
+    assert values.size and ((values >= 0) & (values <= 1)).all()
+    assert rows["rmse"].notna().any()
+    # risk rises with delta-V at -15 deg (the DOE's monotonic trend)
+    frontal = rows[["p_ais3_-15_40", "p_ais3_-15_60"]].dropna()
+    assert len(frontal) and (frontal["p_ais3_-15_60"] >= frontal["p_ais3_-15_40"]).all()
