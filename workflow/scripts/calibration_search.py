@@ -77,14 +77,25 @@ def _values(row: pd.Series, params) -> str:
     return ", ".join(f"{p.name} {row[p.name]:.3g}" for p in params)
 
 
+def _base_args(args) -> str:
+    out = ""
+    if args.buck_config != cal.BUCK_CONFIG:
+        out += f" --buck-config {args.buck_config}"
+    if args.ribcage_config != cal.RIBCAGE_CONFIG:
+        out += f" --ribcage-config {args.ribcage_config}"
+    if args.space != SPACE:
+        out += f" --space {args.space}"
+    return out
+
+
 def document(results, params, constraints, current: dict, args) -> str:
     s = cs.summarise(results, params, constraints)
     out = ["# Phase-5 calibration: bounded parameter search\n\n",
            "Written by `python workflow/scripts/calibration_search.py "
-           f"--points {args.points} --seed {args.seed}` (do not edit by hand). Each point runs "
+           f"--points {args.points} --seed {args.seed}{_base_args(args)}` (do not edit by hand). Each point runs "
            "the 20-cell DOE of `calibrate_ribcage.py` (nominal parameters, age 30, AIS3+) and is "
            "scored by the RMSE against the published table (target <= 0.15). Search space: "
-           f"`{SPACE}`. The configs were not changed by the search.\n\n",
+           f"`{args.space}`. The configs were not changed by the search.\n\n",
            "## Search space\n\n| parameter | bounds | written to | why |\n|---|---|---|---|\n"]  # fmt: skip
     for p in params:
         keys = "<br>".join(
@@ -96,7 +107,8 @@ def document(results, params, constraints, current: dict, args) -> str:
     ok = results[np.isfinite(results["rmse"])]
     out.append(
         f"\n## Result\n\n{s['n_points']} points, {s['n_evaluated']} with every published cell "
-        f"run. Current configs: **RMSE {current['rmse']:.3f}**.\n\n"
+        f"run. Base configs (`{args.buck_config}`, `{args.ribcage_config}`): "
+        f"**RMSE {current['rmse']:.3f}**.\n\n"
     )
     if s["best"] is not None:
         b = s["best"]
@@ -137,8 +149,14 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path, default=OUT, help="results CSV (resumed if present)")
     parser.add_argument("--doc", type=Path, default=DOC)
     parser.add_argument("--quick", action="store_true", help="2 x 2 sub-grid (smoke run)")
+    parser.add_argument(
+        "--buck-config", type=Path, default=cal.BUCK_CONFIG, help="base buck config to vary"
+    )
+    parser.add_argument(
+        "--ribcage-config", type=Path, default=cal.RIBCAGE_CONFIG, help="base rib-cage config"
+    )
     args = parser.parse_args(argv)
-    buck, cage = load_yaml(cal.BUCK_CONFIG), load_yaml(cal.RIBCAGE_CONFIG)
+    buck, cage = load_yaml(args.buck_config), load_yaml(args.ribcage_config)
     params, constraints = cs.load_search_space(args.space, buck, cage)
     if args.quick:
         grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))
@@ -146,7 +164,7 @@ def main(argv=None) -> int:
         grid = mech.doe_grid()
     objective = make_objective(grid, max(1, args.jobs))
     current = objective(buck, cage)
-    print(f"current configs: RMSE {current['rmse']:.3f}", flush=True)
+    print(f"base configs: RMSE {current['rmse']:.3f}", flush=True)
     points = cs.design(params, args.points, args.seed)
     results = cs.run_search(params, points, objective, args.out, buck, cage)
     best = cs.summarise(results, params, constraints)["best"]
