@@ -96,6 +96,37 @@ def test_plain_belt_switches(frontal56, catalogue, cfg, basis):
     assert peaks["retractor_force_kn"] > 1.3 * frontal56.peaks["retractor_force_kn"]
 
 
+def _lower_belt_point_on(cfg: dict, link: str) -> dict:
+    """The lower shoulder-belt routing point at the same place at rest, on `link`."""
+    out = copy.deepcopy(cfg)
+    point = {"thorax": [90.0, -95.0, -80.0], "abdomen": [88.5, -95.0, 153.0]}[link]
+    out["belt"]["shoulder_points"][1] = {"link": link, "point_mm": point}
+    return out
+
+
+def test_lower_belt_point_on_the_abdomen_keeps_the_chest_facing_forward(catalogue, cfg, basis):
+    """On the rigid thorax the lower shoulder-belt point, pulled towards the buckle, twists the
+    chest to face inboard in a pure frontal crash; on the abdomen its moment goes to the lower
+    trunk and the chest keeps facing forward (a belted chest does not turn inboard)."""
+    from stochbuck.mechanisms import thorax_yaw_deg
+
+    sample = case(catalogue, delta_v_kmh=60.0)
+    yaw = {}
+    for link in ("thorax", "abdomen"):
+        result = run_sample(sample, _lower_belt_point_on(cfg, link), basis)
+        assert result.status == "ok"
+        yaw[link] = thorax_yaw_deg(result.thorax, 80.0)
+    assert yaw["thorax"] < -12.0  # faces inboard
+    assert abs(yaw["abdomen"]) < 8.0
+
+
+def test_belt_points_on_other_links_are_refused(catalogue, cfg, basis):
+    bad = copy.deepcopy(cfg)
+    bad["belt"]["shoulder_points"][1]["link"] = "head"
+    with pytest.raises(ValueError, match="belt.shoulder_points must lie on link 'thorax' or"):
+        run_sample(case(catalogue), bad, basis)
+
+
 @pytest.fixture(scope="module")
 def oblique45(catalogue, cfg, basis):
     return run_sample(case(catalogue, delta_v_kmh=65.0, pdof_deg=-45.0), cfg, basis)

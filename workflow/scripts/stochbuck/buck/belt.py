@@ -1,8 +1,9 @@
 """Three-point belt as a massless webbing chain with slip rings, computed each step.
 
-Nodes: retractor -> D-ring -> shoulder points on the thorax -> buckle slip ring -> lap points
-on the pelvis -> outboard anchor. Each segment i has an unstretched length u_i and tension
-T_i = EA (L_i - u_i) / u_i (taut only) plus strain-rate damping; EA from 8 % strain at 10 kN.
+Nodes: retractor -> D-ring -> shoulder points on the thorax or abdomen -> buckle slip ring ->
+lap points on the pelvis -> outboard anchor. Each segment i has an unstretched length u_i and
+tension T_i = EA (L_i - u_i) / u_i (taut only) plus strain-rate damping; EA from 8 % strain at
+10 kN.
 At every routing node webbing slides between neighbouring segments when the capstan limit
 T_high / T_low <= exp(mu theta) is exceeded (theta = wrap angle from the node geometry; mu =
 d_ring_friction at the D-ring, buckle_friction at the buckle, belt_friction on the body). The
@@ -21,7 +22,7 @@ import numpy as np
 
 from .world import KN, MM
 
-FIXED, THORAX, PELVIS = "fixed", "thorax", "pelvis"
+FIXED, THORAX, ABDOMEN, PELVIS = "fixed", "thorax", "abdomen", "pelvis"
 
 
 class Belt:
@@ -46,9 +47,11 @@ class Belt:
         # node list: (kind, point) -- body points in the link's CoM frame
         nodes = [(FIXED, fixed["retractor_mm"]), (FIXED, fixed["d_ring_mm"])]
         for pt in bc["shoulder_points"]:
-            if pt["link"] != THORAX:
-                raise ValueError("buck config: belt.shoulder_points must lie on link 'thorax'")
-            nodes.append((THORAX, np.asarray(pt["point_mm"], float) * MM))
+            if pt["link"] not in (THORAX, ABDOMEN):
+                raise ValueError(
+                    "buck config: belt.shoulder_points must lie on link 'thorax' or 'abdomen'"
+                )
+            nodes.append((pt["link"], np.asarray(pt["point_mm"], float) * MM))
         nodes.append((FIXED, fixed["buckle_mm"]))
         for pt in bc["lap_points"]:
             if pt["link"] != PELVIS:
@@ -59,8 +62,8 @@ class Belt:
         self.kinds = [k for k, _ in nodes]
         self.local = [p for _, p in nodes]
         self._fixed_yaw, self._fixed_sim = None, None
-        # per-kind index and local-point arrays: node positions as three batched transforms
-        for kind in (FIXED, THORAX, PELVIS):
+        # per-kind index and local-point arrays: node positions as batched transforms per link
+        for kind in (FIXED, THORAX, ABDOMEN, PELVIS):
             idx = [i for i, k in enumerate(self.kinds) if k == kind]
             setattr(self, f"_{kind}_idx", idx)
             setattr(self, f"_{kind}_local", np.array([self.local[i] for i in idx]).reshape(-1, 3))
@@ -93,7 +96,7 @@ class Belt:
         self.locked = False
 
     # ---- geometry ----
-    def node_positions(self, frame, thorax_pose, pelvis_pose) -> np.ndarray:
+    def node_positions(self, frame, thorax_pose, pelvis_pose, abdomen_pose=None) -> np.ndarray:
         out = np.empty((len(self.kinds), 3))
         fixed = self._fixed_idx
         if self._fixed_yaw != frame.yaw:  # anchorages move only when the buck yaws
@@ -102,6 +105,8 @@ class Belt:
         out[fixed] = self._fixed_sim
         out[self._thorax_idx] = thorax_pose[0] + self._thorax_local @ thorax_pose[1].T
         out[self._pelvis_idx] = pelvis_pose[0] + self._pelvis_local @ pelvis_pose[1].T
+        if self._abdomen_idx:
+            out[self._abdomen_idx] = abdomen_pose[0] + self._abdomen_local @ abdomen_pose[1].T
         return out
 
     @staticmethod

@@ -125,11 +125,13 @@ def draw_scene(client, model, belt, airbag, frame, t_s: float) -> None:
     for a, b in zip(ring[:-1], ring[1:]):
         _segment_box(client, a, b, 0.012, COLOURS["rim"])
     ls_th = client.getLinkState(occ.body, occ.link("thorax"))
+    ls_ab = client.getLinkState(occ.body, occ.link("abdomen"))
     pos, orn = client.getBasePositionAndOrientation(occ.body)
     nodes = belt.node_positions(
         frame,
         (np.asarray(ls_th[0]), matrix_from_quat(ls_th[1])),
         (np.asarray(pos), matrix_from_quat(orn)),
+        (np.asarray(ls_ab[0]), matrix_from_quat(ls_ab[1])),
     )
     for a, b in zip(nodes[:-1], nodes[1:]):
         _segment_box(client, a, b, 0.024, COLOURS["belt"])

@@ -355,7 +355,11 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     side_bodies = [interior.body(n) for n in Interior.SIDE_STRUCTURE]
     bolster = interior.body("knee_bolster")
     torso_links = {occ.link("thorax"), occ.link("abdomen")}
-    belt_body_nodes = [(i, link_thorax if kind == "thorax" else -1) for i, kind in belt.body_nodes]
+    link_abdomen = occ.link("abdomen")
+    body_link = {"thorax": link_thorax, "abdomen": link_abdomen, "pelvis": -1}
+    belt_body_nodes = [(i, body_link[kind]) for i, kind in belt.body_nodes]
+    # belt points the rib cage feels: on the thorax, and on the abdomen at the lower ribs
+    cage_belt_links = (link_thorax, link_abdomen)
     apply_force, world_frame = client.applyExternalForce, client.WORLD_FRAME
 
     def sphere_states(ls, thorax_pose):
@@ -371,15 +375,18 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
         return out
 
     def thorax_and_pelvis():
-        ls = client.getLinkStates(occ.body, [link_thorax, link_head], computeLinkVelocity=1)
+        ls = client.getLinkStates(
+            occ.body, [link_thorax, link_head, link_abdomen], computeLinkVelocity=1
+        )
         pos, orn = client.getBasePositionAndOrientation(occ.body)
         return ls, (np.asarray(pos), matrix_from_quat(orn))
 
     ls, pelvis_pose = thorax_and_pelvis()
     thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
+    abdomen_pose = (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1]))
     axis_mm = cfg["buck_motion"]["yaw_axis_mm"]
     frame = YawFrame(np.asarray(axis_mm, float) * MM)
-    belt.fit(belt.node_positions(frame, thorax_pose, pelvis_pose))
+    belt.fit(belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose))
     head0, pelvis0, thorax0 = np.asarray(ls[1][0]), pelvis_pose[0].copy(), thorax_pose[0].copy()
 
     rec = {
@@ -428,7 +435,8 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
             q_col, _ = st.apply_rim_torque()
             ls, pelvis_pose = thorax_and_pelvis()
             thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
-            nodes = belt.node_positions(frame, thorax_pose, pelvis_pose)
+            abdomen_pose = (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1]))
+            nodes = belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose)
             forces = belt.step(t, dt, nodes)
             node_list = nodes.tolist()
             for i, link in belt_body_nodes:
@@ -488,9 +496,9 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                     raise NumericalFailure(f"blow-up (link speed {max(speeds):.0f} m/s)")
 
             if k % n_rec == 0:
-                belt_pts = [nodes[i] for i, link in belt_body_nodes if link == link_thorax]
+                belt_pts = [nodes[i] for i, link in belt_body_nodes if link in cage_belt_links]
                 belt_f = [
-                    np.asarray(forces[i]) for i, link in belt_body_nodes if link == link_thorax
+                    np.asarray(forces[i]) for i, link in belt_body_nodes if link in cage_belt_links
                 ]
                 bag_pts, bag_f = [], []
                 spheres = spheres or sphere_states(ls, thorax_pose)
