@@ -158,3 +158,30 @@ def test_script_scores_real_doe_points(tmp_path):
     # risk rises with delta-V at -15 deg (the DOE's monotonic trend)
     frontal = rows[["p_ais3_-15_40", "p_ais3_-15_60"]].dropna()
     assert len(frontal) and (frontal["p_ais3_-15_60"] >= frontal["p_ais3_-15_40"]).all()
+
+
+def test_one_writer_per_results_file_and_duplicates_read_once(tmp_path, space, configs):
+    params, _ = space
+    points = cs.design(params, 2, seed=1)
+    out = tmp_path / "search.csv"
+    lock = tmp_path / "search.csv.lock"
+    lock.write_text(str(os.getppid()))  # a live process holds the file
+    with pytest.raises(RuntimeError, match="still writing this results file"):
+        cs.run_search(params, points, lambda b, c: {"rmse": 0.3}, out, *configs)
+    lock.write_text("999999999")  # left by a process that is gone: taken over
+    cs.run_search(params, points, lambda b, c: {"rmse": 0.3}, out, *configs)
+    assert not lock.exists()
+    with out.open("a") as f:  # a point written twice (two writers before the lock existed)
+        f.write(out.read_text().splitlines()[1].replace(",0.3", ",0.9") + "\n")
+    again = cs.read_results(out)
+    assert list(again.index) == [0, 1] and (again["rmse"] == 0.3).all()
+
+
+def test_max_risk_drop_finds_the_largest_fall_along_delta_v():
+    table = pd.DataFrame(
+        [[np.nan, 0.1, 0.3, 0.25], [0.0, 0.6, 0.5, 0.9]],
+        index=[-15.0, -25.0],
+        columns=[30.0, 40.0, 50.0, 60.0],
+    )
+    assert cs.max_risk_drop(table) == pytest.approx(0.1)
+    assert cs.max_risk_drop(table.iloc[:, :2]) == 0.0

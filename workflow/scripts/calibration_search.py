@@ -67,10 +67,22 @@ def make_objective(grid: pd.DataFrame, jobs: int):
 
 
 def _cell_table(row: pd.Series) -> str:
+    return mech.markdown_table(_layout(row))
+
+
+def with_risk_drop(results: pd.DataFrame) -> pd.DataFrame:
+    """results plus `max_risk_drop` (stochbuck.calibration_search.max_risk_drop) of each point's
+    table, from its stored cells (so older results files get it too)."""
+    out = results.copy()
+    out["max_risk_drop"] = [cs.max_risk_drop(_layout(row)) for _, row in results.iterrows()]
+    return out
+
+
+def _layout(row: pd.Series) -> pd.DataFrame:
     model = mech.published_table() * np.nan
     for pdof, dv in mech.PUBLISHED_AIS3_AGE30:
         model.loc[pdof, dv] = row[cell_column(pdof, dv)]
-    return mech.markdown_table(model)
+    return model
 
 
 def _values(row: pd.Series, params) -> str:
@@ -110,25 +122,38 @@ def document(results, params, constraints, current: dict, args) -> str:
         f"run. Base configs (`{args.buck_config}`, `{args.ribcage_config}`): "
         f"**RMSE {current['rmse']:.3f}**.\n\n"
     )
-    if s["best"] is not None:
-        b = s["best"]
-        out.append(f"Best point: **RMSE {b['rmse']:.3f}** ({_values(b, params)}).\n\n")
-        out.append(_cell_table(b))
-    for c in constraints:
-        best = s["constrained"][c.name]
-        out.append(f"\nInside `{c.name}` ({c.parameter} {c.low:g}-{c.high:g}; {c.why}): ")
+    tol = cs.MONOTONIC_TOL
+    out.append(
+        f"{s['n_monotonic']} of the {s['n_evaluated']} have every PDOF row rising with delta-V "
+        f"(no fall of more than {tol:g} from one delta-V to the next: `max_risk_drop`).\n\n"
+    )
+    for label, best in (
+        ("Best point", s["best"]),
+        ("Best point with rising rows", s["best_monotonic"]),
+    ):
         if best is None:
-            out.append("no evaluated point.\n")
-        else:
-            n_in = int(ok[c.parameter].between(c.low, c.high).sum())
-            out.append(
-                f"{n_in} points, best **RMSE {best['rmse']:.3f}** ({_values(best, params)}).\n"
-            )
+            out.append(f"{label}: none.\n\n")
+            continue
+        out.append(
+            f"{label}: **RMSE {best['rmse']:.3f}**, max_risk_drop {best['max_risk_drop']:.2f} "
+            f"(point {best.name}: {_values(best, params)}).\n\n"
+        )
+        out.append(_cell_table(best) + "\n")
+    for c in constraints:
+        inside = ok[ok[c.parameter].between(c.low, c.high)]
+        out.append(
+            f"Inside `{c.name}` ({c.parameter} {c.low:g}-{c.high:g}; {c.why}): {len(inside)} points"
+        )
+        for label, best in (("best", s["constrained"][c.name]),
+                            ("best with rising rows", s["constrained_monotonic"][c.name])):  # fmt: skip
+            if best is not None:
+                out.append(f"; {label} **RMSE {best['rmse']:.3f}** (point {best.name})")
+        out.append(".\n")
     out.append("\nRank correlation (Spearman) of each parameter with the RMSE (negative: larger "
                "values fit better):\n\n| parameter | rho |\n|---|---|\n")  # fmt: skip
     for name, rho in s["spearman"].items():
         out.append(f"| {name} | {rho:+.2f} |\n")
-    cols = ["rmse", "n_failed"] + [p.name for p in params]
+    cols = ["rmse", "max_risk_drop", "n_failed"] + [p.name for p in params]
     out.append("\n## Ten best points\n\n| point | " + " | ".join(cols) + " |\n")
     out.append("|---" * (len(cols) + 1) + "|\n")
     for i, r in ok.sort_values("rmse").head(10).iterrows():
@@ -166,7 +191,7 @@ def main(argv=None) -> int:
     current = objective(buck, cage)
     print(f"base configs: RMSE {current['rmse']:.3f}", flush=True)
     points = cs.design(params, args.points, args.seed)
-    results = cs.run_search(params, points, objective, args.out, buck, cage)
+    results = with_risk_drop(cs.run_search(params, points, objective, args.out, buck, cage))
     best = cs.summarise(results, params, constraints)["best"]
     if best is not None:
         print(f"best of {len(results)}: RMSE {best['rmse']:.3f} ({_values(best, params)})")

@@ -11,6 +11,7 @@ sub-regions, and gives each parameter's rank correlation with the RMSE.
 from __future__ import annotations
 
 import copy
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -22,6 +23,9 @@ from scipy.stats import qmc, spearmanr
 from .settings import load_yaml
 
 CONFIG_FILES = ("buck", "ribcage")
+# A row whose risk falls by more than this from one delta-V to the next is not monotonic: a
+# calibration that fits the table through such rows fits noise, not the injury trend.
+MONOTONIC_TOL = 0.02
 
 
 @dataclass(frozen=True)
@@ -149,8 +153,45 @@ def run_search(
     the row's status and the search goes on.
     """
     out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    with _Lock(out_csv.with_name(out_csv.name + ".lock")):
+        return _run_search(params, points, objective, out_csv, buck_cfg, cage_cfg)
+
+
+class _Lock:
+    """One writer per results file: a second search on it would evaluate points twice."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def __enter__(self):
+        if self.path.exists():
+            pid = int(self.path.read_text().strip() or 0)
+            try:
+                os.kill(pid, 0)
+                alive = pid > 0
+            except OSError:
+                alive = False
+            if alive:
+                raise RuntimeError(
+                    f"{self.path}: search process {pid} is still writing this results file"
+                )
+        self.path.write_text(str(os.getpid()))
+        return self
+
+    def __exit__(self, *exc):
+        self.path.unlink(missing_ok=True)
+
+
+def read_results(out_csv: Path) -> pd.DataFrame:
+    """The results file, one row per point (the first, if a point was written twice)."""
+    done = pd.read_csv(out_csv, index_col="point")
+    return done[~done.index.duplicated()]
+
+
+def _run_search(params, points, objective, out_csv, buck_cfg, cage_cfg) -> pd.DataFrame:
     names = [p.name for p in params]
-    done = pd.read_csv(out_csv, index_col="point") if out_csv.exists() else None
+    done = read_results(out_csv) if out_csv.exists() else None
     if done is not None:
         missing = [n for n in names if n not in done.columns]
         if missing:
@@ -161,7 +202,6 @@ def run_search(
                 f"{out_csv}: its points differ from this design (other seed, bounds or --points); "
                 "use another --out or delete the file"
             )
-    out_csv.parent.mkdir(parents=True, exist_ok=True)
     for i, row in points.iterrows():
         if done is not None and i in done.index:
             continue
@@ -172,24 +212,45 @@ def run_search(
             result = {"status": f"error: {type(err).__name__}: {err}", "rmse": np.nan}
         line = pd.DataFrame([{**row.to_dict(), **result}], index=pd.Index([i], name="point"))
         line.to_csv(out_csv, mode="a", header=not out_csv.exists())
-    return pd.read_csv(out_csv, index_col="point")
+    return read_results(out_csv)
+
+
+def max_risk_drop(table: pd.DataFrame) -> float:
+    """Largest fall in risk from one delta-V to the next higher one within a PDOF row of a
+    layout table (PDOF rows x delta-V columns; empty cells skipped); 0 if every row rises."""
+    worst = 0.0
+    for _, row in table.iterrows():
+        values = row.dropna().to_numpy(float)
+        if values.size > 1:
+            worst = max(worst, float(np.max(values[:-1] - values[1:])))
+    return worst
+
+
+def _best(frame: pd.DataFrame):
+    return frame.loc[frame["rmse"].idxmin()] if len(frame) else None
 
 
 def summarise(
     results: pd.DataFrame, params: list[SearchParameter], constraints: list[Constraint]
 ) -> dict:
-    """Best point overall and inside each constraint, and rank correlation with the RMSE."""
+    """Best point overall, with monotonic rows (if results has `max_risk_drop`) and inside each
+    constraint (also with monotonic rows), and each parameter's rank correlation with the RMSE."""
     ok = results[np.isfinite(results["rmse"])]
+    monotonic = ok[ok["max_risk_drop"] <= MONOTONIC_TOL] if "max_risk_drop" in ok else ok.iloc[:0]
     out = {
         "n_points": len(results),
         "n_evaluated": len(ok),
-        "best": ok.loc[ok["rmse"].idxmin()] if len(ok) else None,
+        "n_monotonic": len(monotonic),
+        "best": _best(ok),
+        "best_monotonic": _best(monotonic),
         "constrained": {},
+        "constrained_monotonic": {},
         "spearman": {},
     }
     for c in constraints:
-        inside = ok[ok[c.parameter].between(c.low, c.high)]
-        out["constrained"][c.name] = inside.loc[inside["rmse"].idxmin()] if len(inside) else None
+        out["constrained"][c.name] = _best(ok[ok[c.parameter].between(c.low, c.high)])
+        inside = monotonic[monotonic[c.parameter].between(c.low, c.high)]
+        out["constrained_monotonic"][c.name] = _best(inside)
     for p in params:
         if len(ok) >= 3:
             out["spearman"][p.name] = float(spearmanr(ok[p.name], ok["rmse"]).statistic)
