@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -221,6 +223,8 @@ def test_frame_deceleration_swings_the_chest_wall_forward(cage):
 def test_huge_belt_load_flags_instead_of_nan(cage):
     peaks, deflection, forces = run_event(cage, 1.0e7)
     assert cage.status.startswith("unstable")
+    # names where the cage gave way
+    assert re.search(r"\(((in|out)board rib ([1-9]|1[0-2])|sternum)\)$", cage.status)
     assert np.all(np.isfinite(np.array(forces)))
     assert all(np.isfinite(v) for v in peaks.values())
     assert np.isfinite(deflection)

@@ -243,13 +243,23 @@ class RibCage:
             return ""
         if not (np.all(np.isfinite(u)) and np.all(np.isfinite(v))):
             return f"unstable: non-finite state at t = {self.t_s * 1e3:.1f} ms"
-        worst = float(np.max(np.linalg.norm(u.reshape(-1, 3), axis=1)))
-        if worst > limit:
+        norms = np.linalg.norm(u.reshape(-1, 3), axis=1)
+        i = int(np.argmax(norms))
+        if norms[i] > limit:
             return (
-                f"unstable: node displacement {worst * 1e3:.0f} mm > "
-                f"{limit * 1e3:.0f} mm at t = {self.t_s * 1e3:.1f} ms"
+                f"unstable: node displacement {norms[i] * 1e3:.0f} mm > "
+                f"{limit * 1e3:.0f} mm at t = {self.t_s * 1e3:.1f} ms "
+                f"({self.node_label(self._free_nodes[i])})"
             )
         return ""
+
+    def node_label(self, node: int) -> str:
+        """Where a node sits: 'outboard rib 11', 'inboard rib 3' or 'sternum'."""
+        geom = self.geometry
+        if geom.level[node] == 0:
+            return "sternum"
+        side = "outboard" if geom.side[node] > 0 else "inboard"
+        return f"{side} rib {int(geom.level[node])}"
 
     def _record(self) -> None:
         np.maximum(self._peak_site, self.strain_operator.site_strain(self._u), out=self._peak_site)
