@@ -125,6 +125,12 @@ soft_tissue:
   # resist inward motion far more than the air-filled lungs: ~ 10-20 N/mm for a belt-wide strip of
   # the upper abdomen (order of PMHS abdominal belt and bar loading) over ~ 0.05 m^2.
   abdominal_stiffness_n_per_m3: 2.0e5
+  # Optional one-sided support of those nodes by the (incompressible) abdominal contents once a
+  # node is pushed inward, against its outward normal, deeper than the onset; integrated
+  # explicitly (per node ~1e4 N/m against ~6 g, well inside the 0.25 ms replay substep's limit).
+  # 0 = off (the default model). docs/calibration.md records what it did in the calibration.
+  abdominal_bottoming_onset_mm: 40.0
+  abdominal_bottoming_n_per_m3: 0.0
   # Chest wall mass moving with the nodes (bone, intercostal muscle, part of the pectoral flesh);
   # the rigid thorax segment of the buck keeps the rest of the upper-trunk mass.
   areal_density_kg_per_m2: 8.0              # chosen: gives ~ 1.5 kg of chest wall in total

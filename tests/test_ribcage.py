@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from stochbuck import risk
 from stochbuck.ribcage import Airbag, ArmRest, Belt, RibCage
 from stochbuck.ribcage import calibration as cal
 from stochbuck.ribcage.loads import BeltState
 
+REPO = Path(__file__).resolve().parents[1]
 LEVELS = np.arange(1, 13)
 
 # A driver's shoulder belt in the thorax frame: from behind and above the outboard (+y) shoulder,
@@ -354,3 +357,39 @@ def test_fast_replay_is_bit_for_bit_the_step_by_step_replay(cage):
         np.testing.assert_array_equal(fast.deflection_mm, deflection)
         np.testing.assert_array_equal(fast_last, cage.last_load.forces_n)
     assert max(fast.peak_rib_strains.values()) > 1e-3
+
+
+def _lateral_push(cage: RibCage, force_n: float) -> float:
+    """Deepest inward displacement (m, against the outward normal) of a costal-arch node under
+    a pad pushed inboard at the lower outboard ribs: force ramped over 20 ms, held 30 ms."""
+    from stochbuck.ribcage.loads import PointLoads
+    from stochbuck.ribcage.network import abdominal_nodes
+
+    geom = cage.geometry
+    lower = (geom.level == 10) & (geom.side == 1)
+    point = geom.skin0_m[lower][np.argmax(geom.skin0_m[lower][:, 1])]
+    arch = abdominal_nodes(geom)
+    cage.reset()
+    deepest = 0.0
+    for k in range(500):
+        f = force_n * min(1.0, (k + 1) / 200.0)
+        load = PointLoads(point[None], np.array([[0.0, -f, 0.0]]), 0.06, True)
+        cage.step(1.0e-4, [load])
+        u = cage.positions_m - geom.x0_m
+        deepest = max(deepest, float(np.max(-np.einsum("ij,ij->i", u[arch], geom.normal[arch]))))
+    return deepest
+
+
+def test_abdominal_bottoming_holds_the_costal_arch_only_beyond_its_onset():
+    cfg = yaml.safe_load((REPO / "config" / "ribcage.yaml").read_text())
+    assert cfg["soft_tissue"]["abdominal_bottoming_n_per_m3"] == 0.0  # off in the default model
+    cfg["soft_tissue"]["abdominal_bottoming_onset_mm"] = 40.0
+    cfg["soft_tissue"]["abdominal_bottoming_n_per_m3"] = 2.0e7
+    plain, held = RibCage.from_config(REPO / "config" / "ribcage.yaml"), RibCage.from_config(cfg)
+    small_plain, small_held = _lateral_push(plain, 300.0), _lateral_push(held, 300.0)
+    assert small_plain < 0.04  # never reaches the onset: the support does nothing
+    assert small_held == small_plain
+    big_plain, big_held = _lateral_push(plain, 6000.0), _lateral_push(held, 6000.0)
+    assert big_plain > 0.06  # 72 mm without the support
+    assert 0.04 < big_held < big_plain - 0.01  # 58 mm: held, but only past the 40 mm onset
+    assert plain.ok and held.ok

@@ -43,7 +43,7 @@ from .loads import (
     moment_sum,
     no_load,
 )
-from .network import Network, build_network
+from .network import Network, abdominal_nodes, build_network
 from .params import CageParams, build_params, read_config
 from .strain import StrainOperator, build_strain_operator
 
@@ -84,6 +84,15 @@ class RibCage:
         self._free_slot = np.full((geom.n_nodes, 3), -1)
         self._free_slot[self._free_nodes] = np.arange(3 * len(self._free_nodes)).reshape(-1, 3)
         self._mass_nodes = self.network.mass_kg[::3]
+        self._bottoming = None
+        if params.abdominal_bottoming_n_per_m3 > 0.0:
+            nodes = np.flatnonzero(abdominal_nodes(geom) & ~geom.fixed)
+            self._bottoming = (
+                self._free_slot[nodes],
+                geom.normal[nodes],
+                params.abdominal_bottoming_n_per_m3 * geom.area_m2[nodes],
+                params.abdominal_bottoming_onset_m,
+            )
         # mid-sternum: linear interpolation between the two sternum nodes around its height
         z = geom.x0_m[geom.sternum, 2]
         below = int(np.searchsorted(-z, -geom.mid_sternum_z_m))
@@ -213,6 +222,8 @@ class RibCage:
         its states in batches and needs no reaction). False, with the status set and the state
         kept, if the step failed. `solver`: the factorised step matrix for dt_s, if at hand."""
         net = self.network
+        if self._bottoming is not None:
+            f_free = f_free + self._bottoming_forces(self._u)
         rhs = net.mass_kg * self._v + dt_s * (f_free - net.stiffness @ self._u)
         v_new = (solver or net.step_solver(dt_s)).solve(rhs)
         u_new = self._u + dt_s * v_new
@@ -222,6 +233,18 @@ class RibCage:
             return False
         self._set_state(u_new, v_new)
         return True
+
+    def _bottoming_forces(self, u: np.ndarray) -> np.ndarray:
+        """Free-DOF forces of the abdominal contents on costal-arch nodes pushed inward (against
+        their outward normal) deeper than the onset: stiffness x excess depth, outward. Explicit:
+        per node k ~ 1e4 N/m against 16 g, far inside the 0.25 ms substep's stability limit."""
+        slots, normal, k, onset = self._bottoming
+        excess = -np.einsum("ij,ij->i", u[slots], normal) - onset
+        active = excess > 0.0
+        out = np.zeros_like(u)
+        if active.any():
+            out[slots[active]] = (k[active] * excess[active])[:, None] * normal[active]
+        return out
 
     def _frame_loads(self, acc, omega, alpha) -> np.ndarray:
         x = self._pos[self._free_nodes]

@@ -257,6 +257,13 @@ class BandedSPD:
         return out
 
 
+def abdominal_nodes(geom: CageGeometry) -> np.ndarray:
+    """(n,) bool: rib and cartilage nodes below the xiphisternal junction, where the liver,
+    stomach and spleen fill the costal arch."""
+    xiphisternal_z = geom.x0_m[geom.sternum[-2], 2]
+    return (geom.x0_m[:, 2] < xiphisternal_z) & (geom.kind != STERNUM)
+
+
 def build_network(geom: CageGeometry, p: CageParams) -> Network:
     m = build_measures(geom, p)
     k = (
@@ -272,9 +279,7 @@ def build_network(geom: CageGeometry, p: CageParams) -> Network:
         geom, ch, np.full(len(ch), p.cartilage.youngs_modulus_pa * p.cartilage.area_m2)
     )
     area3 = np.repeat(geom.area_m2, 3)
-    # below the xiphisternal junction the liver, stomach and spleen fill the costal arch
-    xiphisternal_z = geom.x0_m[geom.sternum[-2], 2]
-    abdominal = (geom.x0_m[:, 2] < xiphisternal_z) & (geom.kind != STERNUM)
+    abdominal = abdominal_nodes(geom)
     support = np.where(abdominal, p.abdominal_stiffness_n_per_m3, p.visceral_stiffness_n_per_m3)
     k = k + sp.diags(np.repeat(support, 3) * area3)
     free_dof = np.flatnonzero(np.repeat(~geom.fixed, 3))

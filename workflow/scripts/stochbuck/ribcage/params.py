@@ -89,6 +89,10 @@ class CageParams:
     structural_damping_beta_s: float
     max_displacement_m: float
     free: dict  # the free-parameter values in use
+    # one-sided support of the costal arch by the abdominal contents beyond an inward depth
+    # (0 stiffness: off)
+    abdominal_bottoming_onset_m: float = 0.0
+    abdominal_bottoming_n_per_m3: float = 0.0
 
 
 def read_config(source: str | Path | dict | None = None) -> dict:
@@ -236,6 +240,8 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
         structural_damping_beta_s=2.0 * zeta / omega_ref,
         max_displacement_m=float(cfg["integrator"]["max_displacement_mm"]) * MM,
         free=free,
+        abdominal_bottoming_onset_m=float(soft.get("abdominal_bottoming_onset_mm", 0.0)) * MM,
+        abdominal_bottoming_n_per_m3=float(soft.get("abdominal_bottoming_n_per_m3", 0.0)),
     )
 
 
