@@ -255,6 +255,51 @@ NOTES = """
   force-capped motor, crush 2-8 kN over 20-60 mm, then bottoming out), with door damping 0.5-2
   kNs/m and the arm-rest geometry in its ranges, in a bounded random search of 16 DOEs: best
   RMSE 0.32; the -45 deg / 30 km/h cell stayed at 0.77-0.93 while the -35 deg row dropped.
+* Bounded search (`workflow/scripts/calibration_search.py`, docs/calibration_search.md): a
+  seeded Latin hypercube over the physical bounds of the door and arm-rest pads (stiffness,
+  damping, protrusion, height), the door trim's lateral position, the D-ring height, the spine's
+  axial twist and the rib cage's free parameters (200 points, seed 1; 134 with every cell run,
+  123 of them with rows rising with delta-V) did not find a better defensible point than the
+  configs' 0.283. All 7 points below it need a thinner cortex (cortical_thickness_scale 0.73-
+  0.83; best 0.241 at 0.73), which raises risk in every crash, while the phase-4 validation
+  already has the simulated AIS3+ dV50 below the field's; with cortical thickness >= 0.9 the
+  best is 0.302. Cortical thickness has the strongest rank correlation with the RMSE (+0.62).
+* Lower shoulder-belt routing point on the abdomen link (same place at rest, thorax frame
+  [90, -95, -80] mm -> abdomen frame [88.5, -95, 153] mm; `belt.shoulder_points` now accepts
+  link `abdomen`): in a PDOF 0 / 60 km/h crash the chest no longer turns inboard (thorax yaw at
+  80 ms -21.8 -> -1.1 deg; the pelvis still turns about -20 deg, a separate cause). With the
+  configs' other values the -25 deg row rises where it should (0.61 / 0.89 / 1.00 at 60-80
+  km/h) but -15 deg / 40 km/h goes to 0.30 (published 0.00) and 8 of 20 runs end with the cage
+  unstable under the arm-rest load, which now lands ~25 mm higher on the chest. A search of 120
+  points over the same space (arm-rest top 280-360 mm, cortical thickness 0.85-1.2, seed 2): 76
+  points with at least one failed run; best 0.211 with non-monotonic rows (-25 deg: 0.42, 0.44,
+  0.56, 0.55 at 40-70 km/h). A local search (60 points, +-10 % of each range around that
+  point, seed 3): 35 with failed runs; best 0.168, again non-monotonic (-35 deg: 0.90, 0.66 at
+  40-50 km/h); the best with rows falling by no more than 0.05 is 0.189 (-15: -, 0.22, 0.35,
+  0.30, 0.87, 1.00; -25: 0.01, 0.36, 0.61, 0.78, 0.81, 0.93; -35: 0.12, 0.56, 0.84, 0.84,
+  0.95; -45: 0.03, 0.79, 0.79, 0.99) at door trim 400 mm, D-ring 662 mm, arm rest 83 mm proud
+  at 230-310 mm, 121 kN/m, 0.85 kNs/m, door 150 kN/m, 1.5 kNs/m, twist range 0.141 rad at
+  212 Nm/rad, cortical x1.03, intercostal x2.54, cartilage x0.88, costovertebral x0.64; on 60
+  LHS population samples (seed 2015) it leaves 2 runs (3.3 %) with the cage unstable. Not
+  taken: the neighbourhood of that point fails in more than half the DOEs (the cage is not
+  robust to where the arm rest lands), its frontal row is too high at 40-50 km/h, where most
+  field crashes lie, and the rib-cage free parameters it needs have not been checked against
+  the PMHS cases of docs/ribcage.md. Reproduce: set `belt.shoulder_points[1]` to `{link:
+  abdomen, point_mm: [88.5, -95.0, 153.0]}` in a copy of config/buck.yaml and run
+  `calibration_search.py --buck-config <copy> --space <space> --out <csv> --doc <md>`.
+* Where the cage fails in that model: every failed DOE run of the abdomen-point variant (8 of
+  20 with the configs' other values, -35 and -45 deg, 6-20 kN side load) ends at the anterior
+  tip of outboard rib 11, a floating rib. At -35 deg / 50 km/h the side structure alone moves
+  that tip 72 mm (the cage stays stable); with belt, airbag and rim loads on top it goes 132 mm
+  inboard and 66 mm up, past the body's midline. The cage's only resistance there is the linear
+  abdominal support (2e5 N/m^3 per tributary area, ~0.1 N/mm per node), so nothing stands for
+  the incompressible liver, stomach and spleen that a real costal arch bottoms out on.
+  `ribcage.yaml: soft_tissue.abdominal_bottoming_*` adds that as a one-sided support beyond an
+  inward depth (off in the default model). With the abdomen-point variant, onset 40 mm: 5e6
+  N/m^3 leaves 7 of the 8 failures; 2e7 N/m^3 leaves 1 (-45 deg / 60 km/h, 19.8 kN), but the
+  -35 and -45 deg rows then saturate (0.82 at -45 deg / 30 km/h, 1.00 from 40 km/h; -35 deg:
+  0.35, 0.79, 0.97, 1.00): the rib-11 tip now bends against the support instead of escaping,
+  and the force-controlled side load is still far too high at low delta-V.
 
 ## Where it stands (read with the tables above)
 
@@ -300,13 +345,14 @@ NOTES = """
   ~7 mm, and the runs that fail do so only under belt + airbag + side loads together (each
   source alone replays fine). A grid over cortical thickness 0.7-1.0 x side stiffness 40-150
   kN/m x damping 0.5-2 kNs/m left 4-12 of 20 runs failed in every combination.
-* Suggested next steps: let the shoulder belt slide across the chest (a webbing that can move
-  over the torso removes the fixed lower-rib anchor point of the twist); put the chest's own
-  compliance in series with the arm rest (a rigid trunk on a 200 kN/m pad gives 8-12 kN at
-  4-5 m/s, a real chest ~5 kN); replay door and arm rest
-  as displacement-controlled contacts (`ribcage.loads.SidePlane` / `ArmRest` placed from the
-  buck geometry) instead of recorded forces, so the cage shares the side load with the rest of
-  the body.
+* Suggested next steps, in this order: take the lower shoulder-belt point onto the abdomen
+  (it removes the chest's inboard twist, above); make the cage robust to where the arm rest
+  lands, by replaying door and arm rest as displacement-controlled contacts
+  (`ribcage.loads.SidePlane` / `ArmRest` placed from the buck geometry) instead of recorded
+  rigid-trunk forces (a rigid trunk on a 200 kN/m pad gives 8-12 kN at 4-5 m/s, a real chest
+  ~5 kN), so the cage shares the side load with the rest of the body, with the costal arch's
+  abdominal bottoming switched on; check the rib-cage free
+  parameters against the PMHS cases; then rerun calibration_search.py on that model.
 """
 
 
