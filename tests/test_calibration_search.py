@@ -185,3 +185,34 @@ def test_max_risk_drop_finds_the_largest_fall_along_delta_v():
     )
     assert cs.max_risk_drop(table) == pytest.approx(0.1)
     assert cs.max_risk_drop(table.iloc[:, :2]) == 0.0
+
+
+def test_set_values_changes_a_copy_and_names_a_bad_key(configs):
+    buck, cage = configs
+    new_buck, new_cage = cs.set_values(
+        buck,
+        cage,
+        [
+            "buck:belt.shoulder_points.1.link=abdomen",
+            "buck:belt.shoulder_points.1.point_mm=[88.5, -95.0, 153.0]",
+            "ribcage:soft_tissue.abdominal_bottoming_n_per_m3=2.0e7",
+        ],
+    )
+    assert new_buck["belt"]["shoulder_points"][1] == {
+        "link": "abdomen",
+        "point_mm": [88.5, -95.0, 153.0],
+    }
+    assert new_cage["soft_tissue"]["abdominal_bottoming_n_per_m3"] == 2.0e7
+    assert buck["belt"]["shoulder_points"][1]["link"] == "thorax"  # inputs untouched
+    with pytest.raises(ValueError, match="'belt.shoulder_pointz' not found"):
+        cs.set_values(buck, cage, ["buck:belt.shoulder_pointz.1.link=abdomen"])
+    with pytest.raises(ValueError, match="expected file:dotted.key=value"):
+        cs.set_values(buck, cage, ["belt.shoulder_points.1.link=abdomen"])
+
+
+def test_abdomen_search_space_resolves_and_varies_the_bottoming(configs):
+    params, _ = cs.load_search_space(REPO / "config" / "calibration_search_abdomen.yaml", *configs)
+    names = [p.name for p in params]
+    assert names[-2:] == ["abdominal_bottoming_n_per_m3", "abdominal_bottoming_onset_mm"]
+    cortical = next(p for p in params if p.name == "cortical_thickness_scale")
+    assert (cortical.low, cortical.high) == (0.9, 1.2)

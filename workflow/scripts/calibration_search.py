@@ -97,6 +97,7 @@ def _base_args(args) -> str:
         out += f" --ribcage-config {args.ribcage_config}"
     if args.space != SPACE:
         out += f" --space {args.space}"
+    out += "".join(f" --set '{a}'" for a in args.set)
     return out
 
 
@@ -119,7 +120,9 @@ def document(results, params, constraints, current: dict, args) -> str:
     ok = results[np.isfinite(results["rmse"])]
     out.append(
         f"\n## Result\n\n{s['n_points']} points, {s['n_evaluated']} with every published cell "
-        f"run. Base configs (`{args.buck_config}`, `{args.ribcage_config}`): "
+        f"run. Base configs (`{args.buck_config}`, `{args.ribcage_config}`"
+        + (" with the `--set` changes" if args.set else "")
+        + "): "
         f"**RMSE {current['rmse']:.3f}**.\n\n"
     )
     tol = cs.MONOTONIC_TOL
@@ -175,6 +178,13 @@ def main(argv=None) -> int:
     parser.add_argument("--doc", type=Path, default=DOC)
     parser.add_argument("--quick", action="store_true", help="2 x 2 sub-grid (smoke run)")
     parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FILE:KEY=VALUE",
+        help="change the base config, e.g. buck:belt.shoulder_points.1.link=abdomen (repeatable)",
+    )
+    parser.add_argument(
         "--buck-config", type=Path, default=cal.BUCK_CONFIG, help="base buck config to vary"
     )
     parser.add_argument(
@@ -182,6 +192,7 @@ def main(argv=None) -> int:
     )
     args = parser.parse_args(argv)
     buck, cage = load_yaml(args.buck_config), load_yaml(args.ribcage_config)
+    buck, cage = cs.set_values(buck, cage, args.set)
     params, constraints = cs.load_search_space(args.space, buck, cage)
     if args.quick:
         grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))

@@ -135,6 +135,29 @@ def apply(params: list[SearchParameter], point: dict, buck_cfg: dict, cage_cfg: 
     return configs["buck"], configs["ribcage"]
 
 
+def set_values(buck_cfg: dict, cage_cfg: dict, assignments: list[str]) -> tuple[dict, dict]:
+    """Copies of the configs with 'file:dotted.key=value' assignments (value read as YAML, e.g.
+    'buck:belt.shoulder_points.1.link=abdomen'); the key must exist."""
+    import yaml
+
+    configs = {"buck": copy.deepcopy(buck_cfg), "ribcage": copy.deepcopy(cage_cfg)}
+    for text in assignments:
+        target, sep, value = text.partition("=")
+        file, colon, dotted = target.partition(":")
+        if not (sep and colon) or file not in CONFIG_FILES:
+            raise ValueError(
+                f"--set '{text}': expected file:dotted.key=value, file in {CONFIG_FILES}"
+            )
+        key = _parse_key(dotted)
+        _lookup(configs[file], key, f"--set '{text}'")  # the key must exist
+        try:  # YAML 1.1 reads '2.0e7' as a string
+            parsed = float(value)
+        except ValueError:
+            parsed = yaml.safe_load(value)
+        _lookup(configs[file], key[:-1], f"--set '{text}'")[key[-1]] = parsed
+    return configs["buck"], configs["ribcage"]
+
+
 Objective = Callable[[dict, dict], dict]
 
 
