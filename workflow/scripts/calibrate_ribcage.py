@@ -345,6 +345,23 @@ NOTES = """
   ~7 mm, and the runs that fail do so only under belt + airbag + side loads together (each
   source alone replays fine). A grid over cortical thickness 0.7-1.0 x side stiffness 40-150
   kN/m x damping 0.5-2 kNs/m left 4-12 of 20 runs failed in every combination.
+* Belt on the abdomen with the abdominal bottoming on, and softer side pads allowed
+  (docs/calibration_search_abdomen.md, 120 points, seed 4, command in
+  config/calibration_search_abdomen.yaml): 101 points run every cell (the bottoming removes
+  most cage failures) and 47 have rising rows. Best 0.156 with rising rows (point 39: -15 deg
+  0.15, 0.17, 0.32, 0.57, 0.94; -25: 0.03, 0.07, 0.24, 0.48, 0.81, 0.99; -35: 0.03, 0.24,
+  0.88, 0.90, 1.00; -45: 0.44, 1.00, 1.00, 1.00), but its rib cage (intercostal x3.33,
+  cartilage x0.25 at the edge of its range, cortical x0.93) fails two of the rib-cage tests:
+  mechanism I's pattern under a static shoulder belt + airbag (inboard ribs 3-6 no longer above
+  the lower ribs) and the replay-vs-static check. The best whose cage passes every rib-cage test
+  is 0.185 (point 119: intercostal x0.99, cartilage x0.75, cortical x1.11, costovertebral
+  x1.12; door trim 387 mm, D-ring 608 mm, arm rest 96 mm proud at 238-318 mm, 94 kN/m, 1.78
+  kNs/m, door 107 kN/m, 1.38 kNs/m, twist 0.135 rad at 277 Nm/rad, bottoming 3.5e7 N/m^3 past
+  33 mm): -15 deg 0.31, 0.32, 0.46, 0.89, 0.96; -25: 0.07, 0.27, 0.41, 0.72, 0.75, 0.92; -35:
+  0.16, 0.57, 0.90, 0.99, 1.00; -45: 0.35, 0.83, 0.99, 1.00. Not taken in this change: its
+  frontal row is too high at 40-50 km/h (0.31 against 0.00 published), where most field
+  crashes lie, and taking it means rerunning and rewriting the phase-4 validation and the
+  ablation, which was not done here. This is the candidate to start from.
 * Suggested next steps, in this order: take the lower shoulder-belt point onto the abdomen
   (it removes the chest's inboard twist, above); make the cage robust to where the arm rest
   lands, by replaying door and arm rest as displacement-controlled contacts

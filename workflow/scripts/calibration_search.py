@@ -123,7 +123,11 @@ def document(results, params, constraints, current: dict, args) -> str:
         f"run. Base configs (`{args.buck_config}`, `{args.ribcage_config}`"
         + (" with the `--set` changes" if args.set else "")
         + "): "
-        f"**RMSE {current['rmse']:.3f}**.\n\n"
+        + (
+            f"**RMSE {current['rmse']:.3f}**.\n\n"
+            if np.isfinite(current["rmse"])
+            else f"not scored ({current['n_failed']} runs failed).\n\n"
+        )
     )
     tol = cs.MONOTONIC_TOL
     out.append(
