@@ -360,8 +360,12 @@ NOTES = """
   33 mm): -15 deg 0.31, 0.32, 0.46, 0.89, 0.96; -25: 0.07, 0.27, 0.41, 0.72, 0.75, 0.92; -35:
   0.16, 0.57, 0.90, 0.99, 1.00; -45: 0.35, 0.83, 0.99, 1.00. Not taken in this change: its
   frontal row is too high at 40-50 km/h (0.31 against 0.00 published), where most field
-  crashes lie, and taking it means rerunning and rewriting the phase-4 validation and the
-  ablation, which was not done here. This is the candidate to start from.
+  crashes lie. `snakemake -c2 validate` on the default config with point 119's values (in a
+  scratch clone) confirms it: no flagged run (12 of 1000 now), but the simulated AIS3+ dV50 on
+  WinSMASH delta-V falls from 59.6 to 47.9 km/h at age 30 and from 45.8 to 29.9 at age 70
+  (field MAIS3+: 62.8 / 53.2), and the full-regression PDOF coefficient from -0.081 to -0.018
+  per deg. So the oblique rows improve at the cost of the population result; the frontal
+  response needs fixing in the same model before it can be taken.
 * Suggested next steps, in this order: take the lower shoulder-belt point onto the abdomen
   (it removes the chest's inboard twist, above); make the cage robust to where the arm rest
   lands, by replaying door and arm rest as displacement-controlled contacts
