@@ -105,7 +105,7 @@ class Belt:
         out[fixed] = self._fixed_sim
         out[self._thorax_idx] = thorax_pose[0] + self._thorax_local @ thorax_pose[1].T
         out[self._pelvis_idx] = pelvis_pose[0] + self._pelvis_local @ pelvis_pose[1].T
-        if self._abdomen_idx:
+        if self.on_abdomen:
             out[self._abdomen_idx] = abdomen_pose[0] + self._abdomen_local @ abdomen_pose[1].T
         return out
 
@@ -237,6 +237,11 @@ class Belt:
     @property
     def body_nodes(self):
         return [(i, kind) for i, kind in enumerate(self.kinds) if kind != FIXED]
+
+    @property
+    def on_abdomen(self) -> bool:
+        """Whether a routing point lies on the abdomen (its pose is then needed each step)."""
+        return bool(self._abdomen_idx)
 
     @property
     def shoulder_force_n(self) -> float:

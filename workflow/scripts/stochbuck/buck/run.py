@@ -374,16 +374,20 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
             out.append((c, v, radius))
         return out
 
+    # the abdomen's state only when a belt point lies on it (one more link query per step)
+    state_links = [link_thorax, link_head] + ([link_abdomen] if belt.on_abdomen else [])
+
     def thorax_and_pelvis():
-        ls = client.getLinkStates(
-            occ.body, [link_thorax, link_head, link_abdomen], computeLinkVelocity=1
-        )
+        ls = client.getLinkStates(occ.body, state_links, computeLinkVelocity=1)
         pos, orn = client.getBasePositionAndOrientation(occ.body)
         return ls, (np.asarray(pos), matrix_from_quat(orn))
 
+    def abdomen_pose_of(ls):
+        return (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1])) if belt.on_abdomen else None
+
     ls, pelvis_pose = thorax_and_pelvis()
     thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
-    abdomen_pose = (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1]))
+    abdomen_pose = abdomen_pose_of(ls)
     axis_mm = cfg["buck_motion"]["yaw_axis_mm"]
     frame = YawFrame(np.asarray(axis_mm, float) * MM)
     belt.fit(belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose))
@@ -435,7 +439,7 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
             q_col, _ = st.apply_rim_torque()
             ls, pelvis_pose = thorax_and_pelvis()
             thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
-            abdomen_pose = (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1]))
+            abdomen_pose = abdomen_pose_of(ls)
             nodes = belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose)
             forces = belt.step(t, dt, nodes)
             node_list = nodes.tolist()
