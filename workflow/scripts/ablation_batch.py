@@ -8,10 +8,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from stochbuck import ablation
-from stochbuck.buck.run import PEAK_COLUMNS, run_batch
-from stochbuck.buck.world import load_buck_config
-from stochbuck.pulse import load_pulse_basis
-from stochbuck.ribcage import RibCage
+from stochbuck.buck.run import PEAK_COLUMNS, run_batch_from_files, write_batch
 
 sm = snakemake
 ablation.check_variant(sm.wildcards.variant)
@@ -22,9 +19,5 @@ if samples.empty:
     peaks = pd.DataFrame(columns=PEAK_COLUMNS)
     print(f"{sm.wildcards.variant} batch {sm.wildcards.batch}: empty", file=sys.stderr)
 else:
-    config = load_buck_config(sm.input.buck)
-    basis = load_pulse_basis(sm.input.basis)
-    peaks = run_batch(samples, config, basis, rib_cage=RibCage.from_config(sm.input.ribcage))
-peaks.to_parquet(sm.output.peaks, index=False)
-for row in peaks.itertuples():
-    print(f"sample {row.sample}: {row.status} ({row.runtime_s:.2f} s)", file=sys.stderr)
+    peaks = run_batch_from_files(samples, sm.input.buck, sm.input.basis, sm.input.ribcage)
+write_batch(peaks, sm.output.peaks, sys.stderr)

@@ -30,6 +30,7 @@ from .world import (
     YawFrame,
     configure_engine,
     cross,
+    load_buck_config,
     matrix_from_quat,
     new_client,
     quat_from_matrix,
@@ -618,3 +619,22 @@ def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis, rib_cage=No
     table = pd.DataFrame(rows, columns=PEAK_COLUMNS)
     table["side_structure_contact"] = table["side_structure_contact"].astype(bool)
     return table
+
+
+def run_batch_from_files(
+    samples: pd.DataFrame, buck_path, basis_path, ribcage_path
+) -> pd.DataFrame:
+    """run_batch with the buck config, pulse basis and rib cage read from their files (the
+    workflow's batch rules)."""
+    from ..pulse import load_pulse_basis
+    from ..ribcage import RibCage
+
+    cage = RibCage.from_config(ribcage_path)
+    return run_batch(samples, load_buck_config(buck_path), load_pulse_basis(basis_path), cage)
+
+
+def write_batch(peaks: pd.DataFrame, path, log) -> None:
+    """The batch's peaks table to parquet, one status line per sample to `log`."""
+    peaks.to_parquet(path, index=False)
+    for row in peaks.itertuples():
+        print(f"sample {row.sample}: {row.status} ({row.runtime_s:.2f} s)", file=log)
