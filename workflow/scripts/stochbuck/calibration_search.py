@@ -18,6 +18,7 @@ from typing import Callable
 
 import numpy as np
 import pandas as pd
+import yaml
 from scipy.stats import qmc, spearmanr
 
 from .settings import load_yaml
@@ -138,8 +139,6 @@ def apply(params: list[SearchParameter], point: dict, buck_cfg: dict, cage_cfg: 
 def set_values(buck_cfg: dict, cage_cfg: dict, assignments: list[str]) -> tuple[dict, dict]:
     """Copies of the configs with 'file:dotted.key=value' assignments (value read as YAML, e.g.
     'buck:belt.shoulder_points.1.link=abdomen'); the key must exist."""
-    import yaml
-
     configs = {"buck": copy.deepcopy(buck_cfg), "ribcage": copy.deepcopy(cage_cfg)}
     for text in assignments:
         target, sep, value = text.partition("=")

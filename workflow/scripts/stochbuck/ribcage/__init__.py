@@ -237,7 +237,7 @@ class RibCage:
     def _bottoming_forces(self, u: np.ndarray) -> np.ndarray:
         """Free-DOF forces of the abdominal contents on costal-arch nodes pushed inward (against
         their outward normal) deeper than the onset: stiffness x excess depth, outward. Explicit:
-        per node k ~ 1e4 N/m against 16 g, far inside the 0.25 ms substep's stability limit."""
+        per node k ~ 1e4 N/m against ~6 g of node mass, far inside the 0.25 ms substep's stability limit."""
         slots, normal, k, onset = self._bottoming
         excess = -np.einsum("ij,ij->i", u[slots], normal) - onset
         active = excess > 0.0
