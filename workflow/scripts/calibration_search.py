@@ -49,18 +49,16 @@ def make_objective(grid: pd.DataFrame, jobs: int):
             buck_path.write_text(yaml.safe_dump(buck))
             cage_path.write_text(yaml.safe_dump(cage))
             peaks, doe = cal.run(grid, jobs, buck_path, cage_path)
-        table = mech.layout_table(doe, "p_ais3", 30.0)
-        n_failed = int((peaks["status"] != "ok").sum())
         # over the published cells the grid covers (all 20 in the full DOE); NaN if one failed
         comparison = mech.published_comparison(doe, 30.0)
         out = {"rmse": mech.rmse_covered(comparison), "n_cells": len(comparison)}
-        out["n_failed"] = n_failed
+        out["n_failed"] = int((peaks["status"] != "ok").sum())
         onset = cal.mechanism_onset(doe)
         out["mechanism_ii_from_pdof_at_40_kmh"] = onset.get(40.0, np.nan)
         out["mechanism_ii_from_pdof_at_80_kmh"] = onset.get(80.0, np.nan)
-        for pdof, dv in mech.PUBLISHED_AIS3_AGE30:
-            value = table.loc[pdof, dv] if pdof in table.index and dv in table.columns else np.nan
-            out[cell_column(pdof, dv)] = float(value)
+        out |= {cell_column(pdof, dv): np.nan for pdof, dv in mech.PUBLISHED_AIS3_AGE30}
+        for r in comparison.itertuples():
+            out[cell_column(r.pdof_deg, r.delta_v_kmh)] = float(r.model_p_ais3)
         return out
 
     return objective
