@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .padding import CrushLaw
 from .world import KN, MM, quat_from_matrix, rot_y
 
 
@@ -26,6 +27,7 @@ class Part:
     stiffness_n_per_m: float | None = None
     damping_ns_per_m: float | None = None
     intrusion: str | None = None  # None, "ip" or "floor"
+    crush: CrushLaw | None = None  # crushable pad: explicit law on the torso links (padding.py)
     body: int = -1
 
 
@@ -180,6 +182,7 @@ def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.n
             door_mu,
             dr["stiffness_kn_per_m"] * KN,
             dr["damping_kns_per_m"] * KN,
+            crush=CrushLaw.from_config(dr, "interior.door"),
         )
     )
     ar = interior["arm_rest"]
@@ -197,6 +200,7 @@ def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.n
             door_mu,
             ar["stiffness_kn_per_m"] * KN,
             ar["damping_kns_per_m"] * KN,
+            crush=CrushLaw.from_config(ar, "interior.arm_rest"),
         )
     )
     bp = interior["b_pillar"]

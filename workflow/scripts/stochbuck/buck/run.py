@@ -22,6 +22,7 @@ from .belt import Belt
 from .interior import Interior, build_parts
 from .kinematics import BuckMotion, buck_motion, end_time_s, ip_beam
 from .occupant import Occupant
+from .padding import SidePads
 from .steering import Steering
 from .thorax import ThoraxLoadHistory
 from .world import (
@@ -355,7 +356,6 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     max_speed = float(solver["max_speed_mps"])
     side_bodies = [interior.body(n) for n in Interior.SIDE_STRUCTURE]
     bolster = interior.body("knee_bolster")
-    torso_links = {occ.link("thorax"), occ.link("abdomen")}
     link_abdomen = occ.link("abdomen")
     body_link = {"thorax": link_thorax, "abdomen": link_abdomen, "pelvis": -1}
     belt_body_nodes = [(i, body_link[kind]) for i, kind in belt.body_nodes]
@@ -375,8 +375,36 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
             out.append((c, v, radius))
         return out
 
-    # the abdomen's state only when a belt point lies on it (one more link query per step)
-    state_links = [link_thorax, link_head] + ([link_abdomen] if belt.on_abdomen else [])
+    axis_mm = cfg["buck_motion"]["yaw_axis_mm"]
+    frame = YawFrame(np.asarray(axis_mm, float) * MM)
+    # crushable door trim / arm rest: an explicit crush law on the torso links (padding.py)
+    crush_parts = [interior.by_name[n] for n in Interior.SIDE_STRUCTURE]
+    crush_parts = [p for p in crush_parts if p.crush is not None]
+    # a door load on the upper arm presses the arm against the lateral chest wall: this share
+    # of it loads the chest (mechanism II) as well as the shoulder
+    arm_share = float(cfg["interior"].get("arm_to_chest_share", 0.0))
+    if not 0.0 <= arm_share <= 1.0:
+        raise ValueError(
+            f"buck config: interior.arm_to_chest_share must be in [0, 1], got {arm_share}"
+        )
+    arm_links = [occ.link("upper_arm_left"), occ.link("upper_arm_right")]
+    chest_share = {link_abdomen: 1.0, link_thorax: 1.0} | {a: arm_share for a in arm_links}
+    pads = None
+    if crush_parts:
+        pads = SidePads(
+            client,
+            occ.body,
+            [(p.name, p.body, p.crush, p.friction) for p in crush_parts],
+            [-1, link_abdomen, link_thorax, *arm_links],
+            chest_share,
+            frame.axis[:2],
+        )
+        pad_slots = [side_bodies.index(p.body) for p in crush_parts]
+    # the abdomen's state only when a belt point or a crushable pad needs it (one more query);
+    # the pads also need the upper arms'
+    need_abdomen = belt.on_abdomen or pads is not None
+    state_links = [link_thorax, link_head] + ([link_abdomen] if need_abdomen else [])
+    state_links += arm_links if pads is not None else []
 
     def thorax_and_pelvis():
         ls = client.getLinkStates(occ.body, state_links, computeLinkVelocity=1)
@@ -389,8 +417,6 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
     ls, pelvis_pose = thorax_and_pelvis()
     thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
     abdomen_pose = abdomen_pose_of(ls)
-    axis_mm = cfg["buck_motion"]["yaw_axis_mm"]
-    frame = YawFrame(np.asarray(axis_mm, float) * MM)
     belt.fit(belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose))
     head0, pelvis0, thorax0 = np.asarray(ls[1][0]), pelvis_pose[0].copy(), thorax_pose[0].copy()
 
@@ -461,6 +487,20 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                         apply_force(st.body, 1, [-f[0], -f[1], -f[2]], hub_list, world_frame)
             else:
                 bag_forces, bag_total = [[0.0, 0.0, 0.0]] * len(sphere_spec), 0.0
+            if pads is not None:
+                lin_p, ang_p = client.getBaseVelocity(occ.body)
+                kin = {
+                    -1: (pelvis_pose[0], np.asarray(lin_p), np.asarray(ang_p)),
+                    link_abdomen: (
+                        np.asarray(ls[2][0]),
+                        np.asarray(ls[2][6]),
+                        np.asarray(ls[2][7]),
+                    ),
+                    link_thorax: (thorax_pose[0], np.asarray(ls[0][6]), np.asarray(ls[0][7])),
+                }
+                for link, state in zip(arm_links, ls[3:5]):
+                    kin[link] = (np.asarray(state[0]), np.asarray(state[6]), np.asarray(state[7]))
+                pads.step(motion.yaw_rate_radps[k], kin)
             client.stepSimulation()
 
             if k % n_mon == 0:
@@ -478,16 +518,24 @@ def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_pa
                         continue
                     depth = max(depth, -pt[8])
                     if other in side_bodies:
-                        # mechanism II: the torso striking door / arm rest (arms excluded)
-                        if link in torso_links and f > 0.0:
+                        # mechanism II: the torso striking door / arm rest (the upper arms by
+                        # their share pressed onto the chest, forearms excluded)
+                        share = chest_share.get(link, 0.0) if f > 0.0 else 0.0
+                        if share > 0.0:
                             j = side_bodies.index(other)
-                            side_pts[j] += np.asarray(pt[5]) * f
-                            side_f[j] += f
-                            side_force += f
+                            side_pts[j] += np.asarray(pt[5]) * share * f
+                            side_f[j] += share * f
+                            side_force += share * f
                     elif other == st.body and f > 0.0:
                         rim_point = (rim_point * rim_n + np.asarray(pt[5]) * f) / (rim_n + f)
                         rim_n += f
                 rim_force = rim_n * axis
+                if pads is not None:  # torso on the crushable pads: forces applied this step
+                    for slot, f, p in zip(pad_slots, pads.force_by_part, pads.point_by_part):
+                        side_pts[slot] += p * f
+                        side_f[slot] += f
+                        side_force += f
+                    depth = max(depth, pads.deepest_m)
                 side_pts /= np.maximum(side_f, 1e-12)[:, None]
                 if side_force > 0.0 and not np.isfinite(first_side):
                     first_side = t
