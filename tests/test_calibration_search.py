@@ -216,3 +216,52 @@ def test_abdomen_search_space_resolves_and_varies_the_bottoming(configs):
     assert names[-2:] == ["abdominal_bottoming_n_per_m3", "abdominal_bottoming_onset_mm"]
     cortical = next(p for p in params if p.name == "cortical_thickness_scale")
     assert (cortical.low, cortical.high) == (0.9, 1.2)
+
+
+def test_door_offsets_score_the_mean_table(monkeypatch, configs):
+    """With door offsets the objective runs one DOE per lateral door shift and scores the mean
+    table; the worst single DOE is reported beside it."""
+    sys.path.insert(0, str(REPO / "workflow" / "scripts"))
+    import calibration_search as script
+
+    from stochbuck import mechanisms as mech
+
+    grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))
+    seen = []
+
+    def fake_doe(grid_, jobs, buck, cage):
+        # risk 0.2 at the nominal door, 0.0 and 0.4 one millimetre either side
+        y = buck["interior"]["door"]["y_trim_mm"]
+        seen.append(y)
+        p = 0.2 + 0.2 * (y - configs[0]["interior"]["door"]["y_trim_mm"])
+        rows = [
+            {"delta_v_kmh": r.delta_v_kmh, "pdof_deg": r.pdof_deg, "age_years": 30.0,
+             "p_ais2": p, "p_ais3": p, "expected_nfr": 1.0, "mechanism": "I"}
+            for r in grid_.itertuples()
+        ]  # fmt: skip
+        peaks = pd.DataFrame({"status": ["ok"] * len(rows)})
+        return peaks, pd.DataFrame(rows)
+
+    monkeypatch.setattr(script, "_run_doe", fake_doe)
+    monkeypatch.setattr(script.cal, "mechanism_onset", lambda doe: pd.Series(dtype=float))
+    buck, cage = configs
+    nominal = script.make_objective(grid, 1)(buck, cage)
+    jittered = script.make_objective(grid, 1, (-1.0, 0.0, 1.0))(buck, cage)
+    y0 = buck["interior"]["door"]["y_trim_mm"]
+    assert seen == [y0, y0 - 1.0, y0, y0 + 1.0]
+    assert buck["interior"]["door"]["y_trim_mm"] == y0  # the point's config is not changed
+    # the mean table equals the nominal one here, the spread shows in the worst single DOE
+    assert jittered["rmse"] == pytest.approx(nominal["rmse"])
+    for col in ("p_ais3_-15_40", "p_ais3_-45_60"):
+        assert jittered[col] == pytest.approx(0.2)
+
+    def rmse_at(p):
+        table = pd.DataFrame(
+            [{"delta_v_kmh": r.delta_v_kmh, "pdof_deg": r.pdof_deg, "age_years": 30.0,
+              "p_ais3": p} for r in grid.itertuples()]
+        )  # fmt: skip
+        return mech.rmse_covered(mech.published_comparison(table, 30.0))
+
+    worst = max(rmse_at(p) for p in (0.0, 0.2, 0.4))
+    assert jittered["rmse_max_over_offsets"] == pytest.approx(worst)
+    assert worst > nominal["rmse"]

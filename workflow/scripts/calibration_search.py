@@ -17,6 +17,7 @@ changed: which values to take stays a modelling decision (docs/calibration.md).
 from __future__ import annotations
 
 import argparse
+import copy
 import sys
 import tempfile
 from pathlib import Path
@@ -42,17 +43,47 @@ def cell_column(pdof: float, dv: float) -> str:
     return f"p_ais3_{pdof:g}_{dv:g}"
 
 
-def make_objective(grid: pd.DataFrame, jobs: int):
+def _run_doe(grid, jobs, buck: dict, cage: dict):
+    with tempfile.TemporaryDirectory() as tmp:
+        buck_path, cage_path = Path(tmp, "buck.yaml"), Path(tmp, "ribcage.yaml")
+        buck_path.write_text(yaml.safe_dump(buck))
+        cage_path.write_text(yaml.safe_dump(cage))
+        return cal.run(grid, jobs, buck_path, cage_path)
+
+
+def _mean_doe(does: list[pd.DataFrame]) -> pd.DataFrame:
+    """Cell-by-cell mean risk of DOE tables on the same grid (NaN where any run failed); the
+    mechanism is the nominal placement's."""
+    out = does[0].copy()
+    for col in ("p_ais2", "p_ais3", "expected_nfr"):
+        out[col] = np.mean([d[col].to_numpy() for d in does], axis=0)
+    return out
+
+
+def make_objective(grid: pd.DataFrame, jobs: int, door_offsets_mm=(0.0,)):
+    """The DOE score of a point. With several door_offsets_mm the DOE runs once per lateral
+    shift of the door trim (and the arm rest on it) and the point is scored on the mean table:
+    near a risk threshold a single DOE's cells swing with millimetres of placement, and the mean
+    is what a calibration can rely on (`rmse_max_over_offsets` gives the worst single DOE)."""
+    offsets = [float(o) for o in door_offsets_mm]
+
     def objective(buck: dict, cage: dict) -> dict:
-        with tempfile.TemporaryDirectory() as tmp:
-            buck_path, cage_path = Path(tmp, "buck.yaml"), Path(tmp, "ribcage.yaml")
-            buck_path.write_text(yaml.safe_dump(buck))
-            cage_path.write_text(yaml.safe_dump(cage))
-            peaks, doe = cal.run(grid, jobs, buck_path, cage_path)
+        runs = []
+        for offset in offsets:
+            shifted = copy.deepcopy(buck)
+            shifted["interior"]["door"]["y_trim_mm"] = (
+                float(buck["interior"]["door"]["y_trim_mm"]) + offset
+            )
+            runs.append(_run_doe(grid, jobs, shifted, cage))
+        peaks = pd.concat([r[0] for r in runs], ignore_index=True)
+        doe = _mean_doe([r[1] for r in runs]) if len(runs) > 1 else runs[0][1]
         # over the published cells the grid covers (all 20 in the full DOE); NaN if one failed
         comparison = mech.published_comparison(doe, 30.0)
         out = {"rmse": mech.rmse_covered(comparison), "n_cells": len(comparison)}
         out["n_failed"] = int((peaks["status"] != "ok").sum())
+        if len(runs) > 1:
+            single = [mech.rmse_covered(mech.published_comparison(r[1], 30.0)) for r in runs]
+            out["rmse_max_over_offsets"] = float(np.max(single))
         onset = cal.mechanism_onset(doe)
         out["mechanism_ii_from_pdof_at_40_kmh"] = onset.get(40.0, np.nan)
         out["mechanism_ii_from_pdof_at_80_kmh"] = onset.get(80.0, np.nan)
@@ -96,6 +127,8 @@ def _base_args(args) -> str:
     if args.space != SPACE:
         out += f" --space {args.space}"
     out += "".join(f" --set '{a}'" for a in args.set)
+    if args.door_offsets_mm != "0":
+        out += f" --door-offsets-mm={args.door_offsets_mm}"
     return out
 
 
@@ -187,6 +220,12 @@ def main(argv=None) -> int:
         help="change the base config, e.g. buck:belt.shoulder_points.1.link=abdomen (repeatable)",
     )
     parser.add_argument(
+        "--door-offsets-mm",
+        default="0",
+        help="comma-separated lateral door-trim shifts; the DOE runs at each and the point is "
+        "scored on the mean table (e.g. -2,-1,0,1,2)",
+    )
+    parser.add_argument(
         "--buck-config", type=Path, default=cal.BUCK_CONFIG, help="base buck config to vary"
     )
     parser.add_argument(
@@ -200,7 +239,13 @@ def main(argv=None) -> int:
         grid = mech.doe_grid((40.0, 60.0), (-15.0, -45.0))
     else:
         grid = mech.doe_grid()
-    objective = make_objective(grid, max(1, args.jobs))
+    try:
+        offsets = [float(v) for v in args.door_offsets_mm.split(",")]
+    except ValueError:
+        parser.error(
+            f"--door-offsets-mm: not a comma-separated list of numbers: {args.door_offsets_mm!r}"
+        )
+    objective = make_objective(grid, max(1, args.jobs), offsets)
     current = objective(buck, cage)
     print(f"base configs: RMSE {current['rmse']:.3f}", flush=True)
     points = cs.design(params, args.points, args.seed)
