@@ -81,30 +81,46 @@ interior:
     x_front_face_mm: 700.0       # chosen: dash face ahead of the wheel
     z_range_mm: [280.0, 560.0]
     stiffness_kn_per_m: 400.0    # chosen: stiff dashboard
+  # Door trim and arm rest: calibrated (issue 4) with workflow/scripts/calibration_search.py
+  # against the thesis' near-side oblique DOE (docs/calibration.md: ranges, values, why). Both
+  # are crushable foam pads (buck/padding.py): `stiffness_kn_per_m` is the elastic rise, then the
+  # crush plateau over the stroke, then the inner panel. `damping_kns_per_m` only acts where
+  # pybullet's own contact remains (head, forearms, legs).
   door:
-    y_trim_mm: 390.0             # derived: W3/2 - W20 = 1475/2 - 350 (Macey & Wardle, medium car)
+    # searched 360-420 mm around the derived 390 (W3/2 - W20 = 1475/2 - 350, Macey & Wardle,
+    # medium car; 350 in a medium SUV); calibrated 372.3
+    y_trim_mm: 372.3
     x_range_mm: [-600.0, 800.0]
     z_range_mm: [-150.0, 560.0]  # waist line ~560 mm above the H-point (chosen)
     stiffness_kn_per_m: 150.0    # chosen: padded trim over the inner door panel
     damping_kns_per_m: 2.0
+    crush:                       # searched: plateau 2-8 kN, stroke 15-60 mm
+      plateau_kn: 5.226
+      stroke_mm: 22.1
+      panel_stiffness_kn_per_m: 1764.0   # searched 300-2000 (inner door panel)
+      unload_stiffness_kn_per_m: 1000.0  # chosen: crushed foam does not spring back
+      damping_kns_per_m2: 7.486          # searched 0-20 (Hunt-Crossley, zero at first touch)
   arm_rest:
-    # Calibrated (issue 8, workflow/scripts/calibrate_ribcage.py, docs/calibration.md) against
-    # the thesis' near-side oblique DOE; was 60 mm proud at z 200-280 mm.
-    # protrusion: allowed 50-100 mm (production door arm rests stand ~5-10 cm proud of the
-    # trim); final 90 mm. Tried 60 / 75 / 80 / 90: the gap to the arm rest sets the delta-V and
-    # PDOF at which mechanism II starts.
-    protrusion_mm: 90.0
-    # height: allowed top 280-360 mm above the H-point, 80 mm tall; final 260-340 mm. It spans
-    # the surrogate's lateral ribs 9-11 where the torso meets it (rest 260-290 mm above the
-    # H-point, 310-340 mm at contact as the torso rolls), the ribs the thesis reports arm-rest
-    # impacts bending. At 200-280 mm the rest met the abdomen below the cage; at 240-320 and
-    # 250-330 mm it loaded floating rib 12 and the cage failed (> 150 mm displacement) at -45.
-    z_range_mm: [260.0, 340.0]
+    # protrusion: searched 50-100 mm (production door arm rests stand ~5-10 cm proud of the
+    # trim); calibrated 54.5. The gap to the arm rest sets the delta-V and PDOF at which
+    # mechanism II starts.
+    protrusion_mm: 54.5
+    # height: searched top 300-360 mm above the H-point, 80 mm tall; calibrated 232.6-312.6. It
+    # spans the surrogate's lateral ribs 9-11 where the torso meets it, the ribs the thesis
+    # reports arm-rest impacts bending.
+    z_range_mm: [232.6, 312.6]
     x_range_mm: [-350.0, 300.0]
-    # chosen, checked in the calibration: 60, 100 and 200 kN/m tried; 60 lets the trunk sink in
-    # (cage failure at -45 deg / 30 km/h), 100 and 200 give the same RMSE; 200 kept
-    stiffness_kn_per_m: 200.0
+    stiffness_kn_per_m: 350.6    # searched 100-400 (elastic rise of the foam)
     damping_kns_per_m: 2.0
+    crush:                       # searched: plateau 1-6 kN, stroke 10-60 mm
+      plateau_kn: 2.844
+      stroke_mm: 35.89
+      panel_stiffness_kn_per_m: 1764.0
+      unload_stiffness_kn_per_m: 1000.0
+      damping_kns_per_m2: 7.486
+  # share of a door / arm-rest load on an upper arm that presses the arm onto the lateral chest
+  # (the rest goes through the shoulder); searched 0-1, calibrated 0.4381
+  arm_to_chest_share: 0.4381
   b_pillar:
     x_range_mm: [-470.0, -350.0]
     y_inner_mm: 400.0
@@ -218,13 +234,13 @@ occupant:
   # Chosen: passive values of the order of published cadaver/volunteer data, no muscle tone.
   limit_stiffness_factor: 20.0
   joints:
-    # Axial twist (third value) calibrated (docs/calibration.md): range allowed 0.05-0.3 rad,
-    # final 0.1 rad (White & Panjabi: L1-S1 axial rotation ~2 deg per level, ~+-5 deg in all;
+    # Axial twist (third value) calibrated (docs/calibration.md): range searched 0.05-0.3 rad,
+    # final 0.0742 rad, 4.3 deg (White & Panjabi: L1-S1 axial rotation ~2 deg per level, ~+-5 deg in all;
     # the thoracic joint stands for the lower thoracic levels, ~2 deg each, the upper thoracic
     # twist is inside the rigid thorax); stiffness allowed 80-300 Nm/rad, final 300 (was 0.3 rad
     # and 80/100 Nm/rad, which let the thorax turn 75-90 deg inboard in a -15 deg crash).
-    lumbar: {stiffness: [150.0, 150.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.1]}
-    thoracic: {stiffness: [200.0, 200.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.1]}
+    lumbar: {stiffness: [150.0, 150.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.0742]}
+    thoracic: {stiffness: [200.0, 200.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.0742]}
     lower_neck: {stiffness: [30.0, 30.0, 15.0], damping: [1.0, 1.0, 0.5], range: [0.5, 0.6, 0.6]}
     upper_neck: {stiffness: [20.0, 20.0, 10.0], damping: [0.8, 0.8, 0.4], range: [0.4, 0.5, 0.6]}
     shoulder: {stiffness: [10.0, 10.0, 10.0], damping: [0.5, 0.5, 0.5], range: [1.2, 1.5, 1.0]}

@@ -1,3 +1,4 @@
+# Run on the penalty-contact side structure (commit 702c842, before the crushable pads).
 # Search space for the belt-on-abdomen model (docs/calibration.md, "Lower shoulder-belt routing
 # point on the abdomen link"): the default space (config/calibration_search.yaml) with softer
 # side pads allowed, cortical thickness 0.9-1.2, and the costal arch's abdominal bottoming. Run:

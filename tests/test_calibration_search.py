@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import os
 import subprocess
 import sys
@@ -92,13 +93,14 @@ def test_apply_writes_every_target_with_its_offset_and_keeps_the_inputs(space, c
         "arm_rest_top_mm": 333.0,
         "spine_twist_range_rad": 0.2,
     }
+    before = copy.deepcopy((buck, cage))
     new_buck, new_cage = cs.apply(params, point, buck, cage)
     assert new_buck["interior"]["arm_rest"]["z_range_mm"] == [253.0, 333.0]
     assert new_buck["occupant"]["joints"]["lumbar"]["range"][2] == 0.2
     assert new_buck["occupant"]["joints"]["thoracic"]["range"][2] == 0.2
-    assert new_cage["free_parameters"]["cortical_thickness_scale"]["nominal"] == 0.7
-    assert buck["interior"]["arm_rest"]["z_range_mm"] != [253.0, 333.0]  # inputs untouched
-    assert cage["free_parameters"]["cortical_thickness_scale"]["nominal"] == 1.0
+    cortical = next(p for p in params if p.name == "cortical_thickness_scale")
+    assert new_cage["free_parameters"]["cortical_thickness_scale"]["nominal"] == cortical.low
+    assert (buck, cage) == before  # inputs untouched
 
 
 def test_run_search_resumes_keeps_failures_and_refuses_another_design(tmp_path, space, configs):

@@ -171,12 +171,22 @@ def test_side_pad_footprint_reaches_the_ribs_an_off_skin_point_misses():
     assert pad.forces_n.sum(axis=0) == pytest.approx(force, abs=1e-6)
 
 
-def test_frontal_row_follows_the_published_row(reduced_doe):
-    """Mechanism I (belt + airbag, -15 deg) meets the calibration target: the published cells of
-    that row in the reduced grid lie within an RMSE of 0.15 of the thesis' values. (The oblique
-    rows do not yet; the full table and why are in docs/calibration.md.)"""
-    _, (_, doe) = reduced_doe
-    comparison = mech.published_comparison(doe)
-    frontal = comparison[comparison["pdof_deg"] == -15.0]
-    assert len(frontal) >= 2
-    assert mech.rmse_covered(frontal) <= 0.15
+def test_calibrated_doe_reproduces_the_published_table(catalogue):
+    """The calibration target (issue 4): the full phase-5 DOE at nominal parameters (20 cells,
+    age 30, AIS3+) lies within an RMSE of 0.15 of the thesis' table; the frontal row on its own
+    too; mechanism II carries the -35 and -45 deg rows from 40 km/h on and never the -15 deg row.
+    The table, the per-run loads and how robust the fit is are in docs/calibration.md."""
+    cfg = load_buck_config(REPO / "config" / "buck.yaml")
+    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    peaks, doe = mech.run_doe(mech.doe_grid(), catalogue, cfg, basis, cage, ages=(30.0,))
+    assert (peaks["status"] == "ok").all()
+    comparison = mech.published_comparison(doe, 30.0)
+    assert len(comparison) == 20
+    assert mech.rmse_covered(comparison) <= 0.15
+    assert mech.rmse_covered(comparison[comparison["pdof_deg"] == -15.0]) <= 0.15
+    cell = doe.set_index(["pdof_deg", "delta_v_kmh"])["mechanism"]
+    assert (cell.loc[-15.0] == "I").all()
+    for pdof in (-35.0, -45.0):
+        steep = cell.loc[pdof]
+        assert steep[steep.index >= 40.0].isin(["II", "I+II"]).all()

@@ -47,7 +47,7 @@ CALIBRATED = [
     (
         BUCK_CONFIG,
         ("interior", "arm_rest", "protrusion_mm"),
-        "50-100 (tried 60, 75, 80, 90; was 60)",
+        "50-100 (tried 60, 75, 80, 90, then searched; was 60, then 90)",
         "mm proud of the door trim",
         "production door arm rests stand ~5-10 cm proud of the trim; the gap sets the delta-V "
         "and PDOF at which the torso reaches the arm rest (mechanism II onset)",
@@ -55,24 +55,56 @@ CALIBRATED = [
     (
         BUCK_CONFIG,
         ("interior", "arm_rest", "z_range_mm"),
-        "top 280-360, 80 mm tall (tried 200-280, 240-320, 250-330, 260-340; was 200-280)",
+        "top 300-360, 80 mm tall (tried 200-280, 240-320, 250-330, 260-340, then searched)",
         "mm above the H-point",
         "spans the surrogate's lateral ribs 9-11 where the torso meets it (the thesis: arm-rest "
-        "impacts bend ribs 9-11); 200-280 met the abdomen below the cage, 240-320 and 250-330 "
-        "loaded floating rib 12 until the cage failed (> 150 mm) at -45 deg",
+        "impacts bend ribs 9-11); with the penalty contact 200-280 met the abdomen below the "
+        "cage and 240-320 / 250-330 loaded floating rib 12 until the cage failed (> 150 mm) at "
+        "-45 deg; on the crushable pad, whose force holds at its plateau, every cell runs",
     ),
     (
         BUCK_CONFIG,
         ("interior", "arm_rest", "stiffness_kn_per_m"),
-        "50-200 (tried 60, 100, 150, 200; kept 200)",
+        "100-400 (searched; was 200 as a penalty contact)",
         "kN/m",
-        "padded arm rest on the inner door panel; 60 let the trunk sink in (cage failure), "
-        "100 and 200 gave the same RMSE",
+        "elastic rise of the arm-rest foam before its crush plateau (as a penalty contact: 60 "
+        "let the trunk sink in, 100 and 200 gave the same RMSE)",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "door", "y_trim_mm"),
+        "360-420 (searched; was 390)",
+        "mm from the driver centreline",
+        "W3/2 - W20 is 390 mm in a medium car and 350 mm in a medium SUV (Macey & Wardle); "
+        "+-30 mm around 390 covers the car sizes",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "door", "crush"),
+        "plateau 2-8 kN, stroke 15-60 mm (searched; was no crush, penalty contact)",
+        "kN, mm, kN/m, kNs/m^2",
+        "padded trim over the inner door panel: the foam holds its crush force until the stroke "
+        "is used up, then the panel (buck/padding.py)",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "arm_rest", "crush"),
+        "plateau 1-6 kN, stroke 10-60 mm, panel 300-2000 kN/m, damping 0-20 kNs/m^2 (searched)",
+        "kN, mm, kN/m, kNs/m^2",
+        "arm-rest foam over its substrate; the plateau acts per contact patch (abdomen, thorax)",
+    ),
+    (
+        BUCK_CONFIG,
+        ("interior", "arm_to_chest_share"),
+        "0-1 (searched; was 0)",
+        "-",
+        "share of a door load on the upper arm that presses the arm onto the lateral chest "
+        "(the rest goes through the shoulder)",
     ),
     (
         BUCK_CONFIG,
         ("occupant", "joints", "lumbar", "range"),
-        "axial twist (3rd value) 0.05-0.3 rad (tried 0.05, 0.1, 0.3; was 0.3)",
+        "axial twist (3rd value) 0.05-0.3 rad (tried 0.05, 0.1, 0.3, then searched; was 0.3, then 0.1)",
         "rad, [flexion, lateral bending, axial twist]",
         "passive axial range of L1-S1, ~2 deg per level (White & Panjabi); 0.3 rad let the "
         "thorax turn 75-90 deg inboard in a -15 deg crash, so the door met the back of the chest",
@@ -80,7 +112,7 @@ CALIBRATED = [
     (
         BUCK_CONFIG,
         ("occupant", "joints", "thoracic", "range"),
-        "axial twist 0.05-0.3 rad (tried 0.05, 0.1, 0.2, 0.3; was 0.3)",
+        "axial twist 0.05-0.3 rad (same value as the lumbar joint)",
         "rad",
         "the joint stands for the lower thoracic levels (~2 deg each); the upper thoracic twist "
         "lies inside the rigid thorax segment",
@@ -229,6 +261,55 @@ def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
 
 
 NOTES = """
+## The calibration (crushable side structure)
+
+* Physics: the door trim and the arm rest are crushable foam pads (`buck/padding.py`,
+  `interior.<part>.crush` in config/buck.yaml): the elastic rise up to the crush plateau, the
+  plateau over the stroke, then the inner panel; unloading along a steep line (permanent set);
+  Hunt-Crossley damping (zero at first touch) and regularised Coulomb friction at
+  `door_friction`. They act on the pelvis, abdomen, thorax and upper arms with explicit forces;
+  the plateau acts per contact patch. Why: pybullet's penalty contact gives k x + c v, so its
+  force at first touch is the damping times the approach speed (5.1 kN at 0.5 mm on the thorax
+  in the -45 deg / 30 km/h run, 2 kNs/m) and then rises with crush: the side force at -45 deg was
+  12.7 / 10.6 / 20.3 / 23.2 kN at 30-60 km/h, and lowering the damping to 0.2 kNs/m left it at
+  11-19 kN (the energy comes back through the stiffness). On the calibrated crush pads it is
+  6.6 / 7.6 / 10.6 / 12.0 kN, rising with delta-V as the foam bottoms (-35 deg: 4.9-9.4 kN).
+* `interior.arm_to_chest_share`: the upper arm meets the door before the trunk does (a 5.8-8 kN
+  arm-door contact at -45 deg that the penalty model sent only through the shoulder joint); a
+  share of it now loads the lateral chest beside the arm (outboard ribs 2-4; replayed on the
+  cage like the trunk's own side contact). At -45 deg / 40 km/h with 3 kN pads, share 1 vs 0:
+  outboard rib 2-3 strain 0.11 -> 2.78 % and 0.05 -> 2.59 %, ribs 9-11 within 3 %, first side
+  contact at 48.8 instead of 61.2 ms.
+* Search (config/calibration_search.yaml, docs/calibration_search.md: 80 points, seed 12): 60 of
+  80 run every cell, 43 with rising rows; one point below 0.2, point 14 at 0.137 (rising rows),
+  the next 0.262. Its values (4 significant digits) are the configs' above: door trim 372.3 mm,
+  door foam 5.23 kN over 22.1 mm, arm rest 54.5 mm proud at 232.6-312.6 mm, 350.6 kN/m up to
+  2.84 kN over 35.9 mm, panels 1764 kN/m, damping 7.49 kNs/m^2, arm-to-chest share 0.438, spine
+  twist range 0.0742 rad, cortical thickness x0.915. Rounding to 4 digits moves the RMSE to
+  0.146: cells on a steep part of the risk curve move with small changes.
+* How robust: the configured point with the door trim moved by -2 / -1 / 0 / +1 / +2 mm gives
+  RMSE 0.149 / 0.140 / 0.146 / 0.166 / 0.185 (mean 0.157); the mean of those five tables is at
+  0.144. A local search (config/calibration_search_local.yaml, docs/calibration_search_local.md,
+  +-10 % of each range around point 14, 40 points scored on the mean table over -2 / 0 / +2 mm)
+  found nothing better (best 0.146, rows not all rising; the configs score 0.145 there). Around
+  point 14 without the shift averaging (40 points, seed 13) the RMSE spread from 0.167 to 0.31
+  (median 0.25); with cortical thickness held at 0.95-1.05 and the door stroke at 18-40 mm (40
+  points, seed 14) the best was 0.183. The cells that move most are the threshold cells: -45
+  deg / 30 km/h (0.14-1.00 over that neighbourhood) and -35 deg / 40 km/h (0.03-0.89).
+* Cost of the thinner cortex (x0.915, i.e. 1.28 mm on the 1.4 mm mean, inside the 0.9-2.6 mm
+  population range): `snakemake -c2 validate` on the default config with point 14's values (in
+  a scratch clone) gives a simulated AIS3+ dV50 on WinSMASH delta-V of 56.1 km/h at age 30 and
+  42.1 at age 70 (the penalty-contact model: 59.6 / 45.8; field MAIS3+ 62.8 / 53.2), 9 flagged
+  runs of 1000 (was 12) and a full-regression PDOF coefficient of -0.088 per deg (was -0.081).
+* Left: the -25 deg row stays low at 70-80 km/h (0.49 and 0.77 against 0.95 and 0.99):
+  the chest still meets the arm rest with its posterolateral side there, so mechanism II does
+  not take over at -25 deg for the highest delta-V as published (the onset is -35 deg from 40
+  km/h up; -25 deg / 30 km/h counts as I+II at a risk of 0.01, where the side structure's share
+  of a tiny expected number of fractures passes 25 %). The -15 deg row is low at 70 km/h (0.46
+  against 0.68) and the -15 and -25 deg dV50 are ~70 km/h against the published 62-65.
+
+## Earlier experiments (penalty-contact side structure)
+
 ## Physics changed for this calibration
 
 * `buck/run.py` records the torso's side-structure contact per part (door, arm rest), each with
@@ -301,7 +382,7 @@ NOTES = """
   0.35, 0.79, 0.97, 1.00): the rib-11 tip now bends against the support instead of escaping,
   and the force-controlled side load is still far too high at low delta-V.
 
-## Where it stands (read with the tables above)
+## Where the penalty-contact model stood (RMSE 0.283)
 
 * -15 deg (mechanism I, belt + airbag) follows the published row within about 0.15.
 * -35 and -45 deg: mechanism II (arm rest on the lower outboard ribs 9-11) gives the jump in

@@ -25,6 +25,12 @@ from .world import KN, MM
 # Below this sliding speed the friction force is scaled down linearly (regularised Coulomb), so
 # a torso resting on the pad does not chatter.
 FRICTION_REG_SPEED_MPS = 0.05
+# While no occupant link is within QUERY_MARGIN_M of a pad, its contact query is skipped for
+# QUERY_SKIP_STEPS steps: at 0.2 ms steps a link would need 37 m/s relative to the pad to close
+# the margin unseen, far above any crash speed in the buck (the result is the same as querying
+# every step, at a fraction of the cost before contact).
+QUERY_MARGIN_M = 0.03
+QUERY_SKIP_STEPS = 4
 
 CRUSH_KEYS = (
     "plateau_kn",
@@ -123,6 +129,7 @@ class SidePads:
         self.share = {link: float(w) for link, w in chest_share.items() if w > 0.0}
         self.axis = np.asarray(yaw_axis_xy_m, float)
         self.max_depth = {(j, link): 0.0 for j in range(len(self.pads)) for link in self.links}
+        self.skip = [0] * len(self.pads)
         self.force_by_part = np.zeros(len(self.pads))
         self.point_by_part = np.zeros((len(self.pads), 3))
         self.deepest_m = 0.0
@@ -137,12 +144,19 @@ class SidePads:
         self.point_by_part[:] = 0.0
         self.deepest_m = 0.0
         for j, (_, body, law, mu) in enumerate(self.pads):
+            if self.skip[j] > 0:
+                self.skip[j] -= 1
+                continue
             deepest = {}
-            for pt in c.getClosestPoints(self.body, body, 0.0):
+            near = False
+            for pt in c.getClosestPoints(self.body, body, QUERY_MARGIN_M):
                 link, dist = pt[3], pt[8]
-                if link in link_kinematics and dist < 0.0:
-                    if link not in deepest or dist < deepest[link][8]:
+                if link in link_kinematics:
+                    near = True
+                    if dist < 0.0 and (link not in deepest or dist < deepest[link][8]):
                         deepest[link] = pt
+            if not near:
+                self.skip[j] = QUERY_SKIP_STEPS - 1
             for link, pt in deepest.items():
                 depth = -pt[8]
                 point = np.asarray(pt[5])
