@@ -250,6 +250,8 @@ def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
                "|---|---|---|---|\n")  # fmt: skip
     for path, keys, rng, unit, why in CALIBRATED:
         value = _get(buck if path == BUCK_CONFIG else cage, keys)
+        if isinstance(value, dict):  # a block such as `crush`: key value, ...
+            value = ", ".join(f"{k} {v}" for k, v in value.items())
         out.append(f"| `{path.name}: {'.'.join(keys)}` ({unit}) | {rng} | {value} | {why} |\n")
     for name, spec in cage["free_parameters"].items():
         lo, hi = spec["bounds"]
@@ -297,10 +299,11 @@ NOTES = """
   points, seed 14) the best was 0.183. The cells that move most are the threshold cells: -45
   deg / 30 km/h (0.14-1.00 over that neighbourhood) and -35 deg / 40 km/h (0.03-0.89).
 * Cost of the thinner cortex (x0.915, i.e. 1.28 mm on the 1.4 mm mean, inside the 0.9-2.6 mm
-  population range): `snakemake -c2 validate` on the default config with point 14's values (in
-  a scratch clone) gives a simulated AIS3+ dV50 on WinSMASH delta-V of 56.1 km/h at age 30 and
-  42.1 at age 70 (the penalty-contact model: 59.6 / 45.8; field MAIS3+ 62.8 / 53.2), 9 flagged
-  runs of 1000 (was 12) and a full-regression PDOF coefficient of -0.088 per deg (was -0.081).
+  population range): `snakemake -c2 validate` on the default config (fresh clone) gives a
+  simulated AIS3+ dV50 on WinSMASH delta-V of 56.0 km/h at age 30 and 42.1 at age 70 (the
+  penalty-contact model: 59.6 / 45.8; field MAIS3+ 62.8 / 53.2), 9 flagged runs of 1000 (was
+  12: 7 with the cage unstable, 2 deep penetrations) and a full-regression PDOF coefficient of
+  -0.087 per deg (was -0.081).
 * Left: the -25 deg row stays low at 70-80 km/h (0.49 and 0.77 against 0.95 and 0.99):
   the chest still meets the arm rest with its posterolateral side there, so mechanism II does
   not take over at -25 deg for the highest delta-V as published (the onset is -35 deg from 40
