@@ -310,6 +310,13 @@ NOTES = """
   km/h up; -25 deg / 30 km/h counts as I+II at a risk of 0.01, where the side structure's share
   of a tiny expected number of fractures passes 25 %). The -15 deg row is low at 70 km/h (0.46
   against 0.68) and the -15 and -25 deg dV50 are ~70 km/h against the published 62-65.
+* Why not both: a shorter door stroke makes the trunk bottom the door trim at -25 deg / 80 km/h
+  (mechanism II there, -25 deg row up to 0.89 / 0.97 at 70 / 80 km/h) but also at -45 deg / 30
+  km/h. A local search with the door stroke at 15-22 mm and its plateau at 4.5-6.5 kN
+  (config/calibration_search_local.yaml with those two bounds, 40 points, seed 16, no door
+  shifts): 32 points run every cell, 10 of them put mechanism II at -25 deg / 80 km/h, and all
+  10 have -45 deg / 30 km/h at 0.69-1.00 (published 0.01); their best RMSE is 0.19, the best
+  overall 0.176.
 
 ## Earlier experiments (penalty-contact side structure)
 
