@@ -310,6 +310,15 @@ NOTES = """
   km/h up; -25 deg / 30 km/h counts as I+II at a risk of 0.01, where the side structure's share
   of a tiny expected number of fractures passes 25 %). The -15 deg row is low at 70 km/h (0.46
   against 0.68) and the -15 and -25 deg dV50 are ~70 km/h against the published 62-65.
+* Where the strain goes: mechanism II acts mainly through the upper arm pressed onto outboard
+  ribs 2-4 (ribs 2 / 3 at 4.4 / 6.9 % at -45 deg / 30 km/h: the door waist line's route to the
+  chest) and, from 50 km/h at -35 and -45 deg, through the arm rest on floating rib 12 (5.7-9.8
+  %), not on ribs 9-11 (at most 1.6 %) as the thesis reports for arm-rest impacts: the
+  calibrated rest (232.6-312.6 mm) sits below the ribs 9-11 band that the penalty model's rest
+  (260-340 mm) met. Holding the rest's top at 330-360 mm (60 points, seed 17, the side-structure
+  parameters over their global ranges, the rest local): 39 run every cell, best 0.161 (top 345
+  mm), and its peak outboard strain is again on ribs 2-3 (7.1-10.0 % at -45 deg), from an
+  arm-to-chest share of 0.67.
 * Why not both: a shorter door stroke makes the trunk bottom the door trim at -25 deg / 80 km/h
   (mechanism II there, -25 deg row up to 0.89 / 0.97 at 70 / 80 km/h) but also at -45 deg / 30
   km/h. A local search with the door stroke at 15-22 mm and its plateau at 4.5-6.5 kN
