@@ -1,4 +1,5 @@
-"""Shared fixtures: the repository, the default catalogue, and a scratch workflow directory."""
+"""Shared fixtures: the repository, the default catalogue, the default buck config and its pulse
+basis, and a scratch workflow directory."""
 
 from __future__ import annotations
 
@@ -23,6 +24,22 @@ def catalogue():
     from stochbuck.parameters import load_parameter_catalogue
 
     return load_parameter_catalogue(REPO / "config" / "parameters.yaml")
+
+
+@pytest.fixture(scope="session")
+def cfg():
+    """The default buck config (config/buck.yaml); tests that change it work on a deep copy."""
+    from stochbuck.buck import load_buck_config
+
+    return load_buck_config(REPO / "config" / "buck.yaml")
+
+
+@pytest.fixture(scope="session")
+def basis(cfg):
+    """The pulse basis the default buck config names."""
+    from stochbuck.pulse import load_pulse_basis
+
+    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
 
 
 def make_workdir(path: Path) -> Path:

@@ -12,18 +12,12 @@ import yaml
 from conftest import REPO, make_workdir, run_snakemake
 
 from stochbuck import ablation, risk
-from stochbuck.buck import load_buck_config, run_sample
+from stochbuck.buck import run_sample
 from stochbuck.buck.kinematics import constant_pulse_angle_deg
 from stochbuck.parameters import nominal_sample
-from stochbuck.pulse import load_pulse_basis
 from stochbuck.ribcage import RibCage
 
 SHORT_S = 0.05  # long enough for belt and airbag to load the chest, short enough to be quick
-
-
-@pytest.fixture(scope="module")
-def cfg():
-    return load_buck_config(REPO / "config" / "buck.yaml")
 
 
 @pytest.fixture(scope="module")
@@ -32,11 +26,6 @@ def short_cfg(cfg):
     out["solver"]["min_end_time_s"] = SHORT_S
     out["solver"]["max_end_time_s"] = SHORT_S
     return out
-
-
-@pytest.fixture(scope="module")
-def basis(cfg):
-    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
 
 
 @pytest.fixture(scope="module")

@@ -10,21 +10,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from stochbuck.buck import load_buck_config, run_batch, run_sample
+from stochbuck.buck import run_batch, run_sample
 from stochbuck.parameters import nominal_sample
-from stochbuck.pulse import load_pulse_basis
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-@pytest.fixture(scope="module")
-def cfg():
-    return load_buck_config(REPO / "config" / "buck.yaml")
-
-
-@pytest.fixture(scope="module")
-def basis(cfg):
-    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
 
 
 @pytest.fixture(scope="module")

@@ -8,10 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stochbuck.buck import load_buck_config, run_sample
+from stochbuck.buck import run_sample
 from stochbuck.buck.padding import CrushLaw
 from stochbuck.parameters import nominal_sample
-from stochbuck.pulse import load_pulse_basis
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -79,16 +78,6 @@ def test_bad_crush_blocks_name_the_key():
     cfg["crush"]["plateau_kn"] = -1.0
     with pytest.raises(ValueError, match=r"interior\.arm_rest\.crush\.plateau_kn"):
         CrushLaw.from_config(cfg, "interior.arm_rest")
-
-
-@pytest.fixture(scope="module")
-def cfg():
-    return load_buck_config(REPO / "config" / "buck.yaml")
-
-
-@pytest.fixture(scope="module")
-def basis(cfg):
-    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
 
 
 def _oblique(catalogue, cfg, basis, crush):
