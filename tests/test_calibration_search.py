@@ -245,7 +245,6 @@ def test_door_offsets_score_the_mean_table(monkeypatch, configs):
         return peaks, pd.DataFrame(rows)
 
     monkeypatch.setattr(script, "_run_doe", fake_doe)
-    monkeypatch.setattr(script.cal, "mechanism_onset", lambda doe: pd.Series(dtype=float))
     buck, cage = configs
     nominal = script.make_objective(grid, 1)(buck, cage)
     jittered = script.make_objective(grid, 1, (-1.0, 0.0, 1.0))(buck, cage)

@@ -39,6 +39,46 @@ def test_classification_rules():
     assert mech.classify_mechanism(float("nan"), 0.9) == "I"
 
 
+def _doe_rows(cells):
+    """A doe table (age 30) from {(pdof, dv): (mechanism, expected_nfr)}."""
+    rows = [{"delta_v_kmh": dv, "pdof_deg": pdof, "age_years": 30.0, "mechanism": m,
+             "expected_nfr": nfr} for (pdof, dv), (m, nfr) in cells.items()]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_mechanism_onset_counts_only_cells_with_an_injury_to_attribute():
+    doe = _doe_rows({
+        (-25.0, 30.0): ("I+II", 0.4),  # a share of less than one expected rib: not an onset
+        (-35.0, 30.0): ("II", 1.9),
+        (-25.0, 80.0): ("I+II", 3.5),
+        (-35.0, 80.0): ("II", 5.0),
+        (-15.0, 60.0): ("I", 2.0),
+        (-25.0, 60.0): ("I", 2.0),
+    })  # fmt: skip
+    onset = mech.mechanism_onset(doe)
+    assert onset.to_dict()[30.0] == -35.0
+    assert onset.to_dict()[80.0] == -25.0
+    assert np.isnan(onset.to_dict()[60.0])
+    assert mech.mechanism_onset(doe, min_expected_nfr=0.0).to_dict()[30.0] == -25.0
+    assert mech.onset_matches_published(onset)
+
+
+@pytest.mark.parametrize(
+    "angles, expected",
+    [
+        ({40.0: -35.0, 60.0: -35.0, 80.0: -25.0}, True),
+        ({40.0: -35.0, 60.0: -25.0, 80.0: -35.0}, False),  # moves back to the steeper angle
+        ({40.0: -35.0, 60.0: -35.0, 80.0: -35.0}, False),  # never earlier at higher delta-V
+        ({40.0: -45.0, 80.0: -25.0}, False),  # starts outside -25..-35 at 40 km/h
+        ({40.0: -25.0, 80.0: -15.0}, False),
+        ({40.0: -35.0, 60.0: np.nan, 80.0: -25.0}, True),  # no mechanism II at 60: no claim
+        ({80.0: -25.0}, False),  # one delta-V shows no trend
+    ],
+)
+def test_onset_matches_published(angles, expected):
+    assert mech.onset_matches_published(pd.Series(angles)) is expected
+
+
 def test_side_share_attributes_the_added_fracture_probability():
     fit = risk.fit_weibull()
     frontal = np.full(24, 0.005)
@@ -171,11 +211,41 @@ def test_side_pad_footprint_reaches_the_ribs_an_off_skin_point_misses():
     assert pad.forces_n.sum(axis=0) == pytest.approx(force, abs=1e-6)
 
 
+def test_side_pad_footprint_past_the_cage_edge_loads_the_ribs_with_its_covered_part():
+    # An arm-rest load centred below the costal margin: the ribs take only the part of its
+    # footprint that lies on the cage, the rest goes to the thorax directly (the abdomen), and
+    # the resultant is the applied force either way. In the middle of the flank all of it
+    # loads the ribs.
+    from stochbuck.ribcage.loads import PointLoads
+
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    geom, pos = cage.geometry, cage.positions_m
+    skin = geom.skin_points(pos)
+    outboard = geom.side > 0
+    y_out = skin[outboard, 1].max() + 0.05
+    z_low = skin[outboard, 2].min()
+    force = np.array([0.0, -2000.0, 0.0])
+
+    def on_ribs(z_m):
+        result = PointLoads(np.array([0.0, y_out, z_m]), force, 0.06, footprint=True).apply(
+            geom, pos
+        )
+        assert result.force_n == pytest.approx(force, abs=1e-6)
+        return -result.forces_n.sum(axis=0)[1] / 2000.0
+
+    mid, edge, below = on_ribs(-0.05), on_ribs(z_low), on_ribs(z_low - 0.04)
+    assert mid == pytest.approx(1.0)
+    assert 0.2 < edge < 0.9
+    assert below < 0.2
+    assert mid > edge > below
+
+
 def test_calibrated_doe_reproduces_the_published_table(catalogue):
     """The calibration target (issue 4): the full phase-5 DOE at nominal parameters (20 cells,
     age 30, AIS3+) lies within an RMSE of 0.15 of the thesis' table; the frontal row on its own
-    too; mechanism II carries the -35 and -45 deg rows from 40 km/h on and never the -15 deg row.
-    The table, the per-run loads and how robust the fit is are in docs/calibration.md."""
+    too; mechanism II carries the -35 and -45 deg rows from 40 km/h on and never the -15 deg row,
+    and it starts between -25 and -35 deg, at the smaller angle for the higher delta-V. The
+    table, the per-run loads and how robust the fit is are in docs/calibration.md."""
     cfg = load_buck_config(REPO / "config" / "buck.yaml")
     basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
@@ -190,3 +260,4 @@ def test_calibrated_doe_reproduces_the_published_table(catalogue):
     for pdof in (-35.0, -45.0):
         steep = cell.loc[pdof]
         assert steep[steep.index >= 40.0].isin(["II", "I+II"]).all()
+    assert mech.onset_matches_published(mech.mechanism_onset(doe))

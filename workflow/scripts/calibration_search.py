@@ -84,9 +84,10 @@ def make_objective(grid: pd.DataFrame, jobs: int, door_offsets_mm=(0.0,)):
         if len(runs) > 1:
             single = [mech.rmse_covered(mech.published_comparison(r[1], 30.0)) for r in runs]
             out["rmse_max_over_offsets"] = float(np.max(single))
-        onset = cal.mechanism_onset(doe)
+        onset = mech.mechanism_onset(doe)
         out["mechanism_ii_from_pdof_at_40_kmh"] = onset.get(40.0, np.nan)
         out["mechanism_ii_from_pdof_at_80_kmh"] = onset.get(80.0, np.nan)
+        out["onset_as_published"] = mech.onset_matches_published(onset)
         out |= {cell_column(pdof, dv): np.nan for pdof, dv in mech.PUBLISHED_AIS3_AGE30}
         for r in comparison.itertuples():
             out[cell_column(r.pdof_deg, r.delta_v_kmh)] = float(r.model_p_ais3)

@@ -351,6 +351,40 @@ def published_comparison(doe: pd.DataFrame, age: float = 30.0) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns)
 
 
+# Where mechanism II "starts" is read over the cells with an injury to attribute: at least one
+# fractured rib expected (age 30, all loads). Below that the side share is a share of strain that
+# breaks nothing (e.g. a 0.01 AIS3+ risk cell whose few hundredths of a rib come from the door).
+ONSET_MIN_EXPECTED_NFR = 1.0
+# study.md Phase 5: mechanism II starts between -25 and -35 deg
+PUBLISHED_ONSET_PDOF_DEG = (-25.0, -35.0)
+
+
+def mechanism_onset(
+    doe: pd.DataFrame, min_expected_nfr: float = ONSET_MIN_EXPECTED_NFR
+) -> pd.Series:
+    """Per delta-V (age-30 rows): the smallest |PDOF| whose cell is II or I+II and has at least
+    min_expected_nfr expected fractured ribs; NaN where no such cell was run."""
+    sub = doe[np.isclose(doe["age_years"], MECHANISM_AGE_YEARS)]
+    out = {}
+    for dv, rows in sub.groupby("delta_v_kmh"):
+        hit = rows[
+            rows["mechanism"].isin(["II", "I+II"]) & (rows["expected_nfr"] >= min_expected_nfr)
+        ]
+        out[float(dv)] = float(hit["pdof_deg"].max()) if len(hit) else np.nan
+    return pd.Series(out, name="mechanism_ii_from_pdof_deg")
+
+
+def onset_matches_published(onset: pd.Series) -> bool:
+    """True if the onset (mechanism_onset) lies between -25 and -35 deg at every delta-V where
+    mechanism II occurs, moves to smaller |PDOF| as delta-V rises (never back) and does so at
+    least once: "starts between -25 and -35 deg, earlier (smaller angle) at higher delta-V"."""
+    angles = onset.dropna().sort_index().abs().to_numpy(float)
+    low, high = sorted(abs(a) for a in PUBLISHED_ONSET_PDOF_DEG)
+    if angles.size < 2 or np.any(angles < low) or np.any(angles > high):
+        return False
+    return bool(np.all(np.diff(angles) <= 0.0) and angles[-1] < angles[0])
+
+
 def rmse_covered(comparison: pd.DataFrame) -> float:
     """RMSE over the compared cells (published_comparison); NaN without cells or if any model
     value is not finite (a failed run must not shrink the error by leaving the comparison)."""

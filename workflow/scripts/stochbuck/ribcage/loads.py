@@ -530,23 +530,37 @@ def point_loads(geom, positions, points_m, forces_n, radius_m=0.05, footprint=Fa
 
     footprint: distance measured normal to the force (a pad's footprint along its line of
     action); only the skin layer first met along the line takes it (within radius_m of the most
-    upstream facing skin point; the far side of the chest is excluded). A force that finds no
-    skin goes straight to the thorax.
+    upstream facing skin point; the far side of the chest is excluded), and a footprint that
+    reaches past the cage's edge loads the ribs with the part of it on the skin only
+    (FULL_FOOTPRINT_COVERAGE). A force, or the part of one, that finds no skin goes straight to
+    the thorax.
     """
     points = np.atleast_2d(np.asarray(points_m, float))
     loads = np.atleast_2d(np.asarray(forces_n, float))
     skin = geom.skin_points(positions)
-    forces, missed = spread_point_forces(geom, skin, points, loads, radius_m, footprint)
+    forces, direct = spread_point_forces(geom, skin, points, loads, radius_m, footprint)
     direct_f, direct_m = np.zeros(3), np.zeros(3)
-    for point, f in zip(points[missed], loads[missed]):  # in turn: the same rounding
-        direct_f += f
-        direct_m += moment_sum(point[None], f[None])
+    off_skin = direct > 0.0
+    # in turn: the same rounding (a share of 1 leaves the force exactly as it is)
+    for point, f, share in zip(points[off_skin], loads[off_skin], direct[off_skin]):
+        direct_f += share * f
+        direct_m += moment_sum(point[None], share * f[None])
     return _finish(forces, positions, direct_f, direct_m)
+
+
+# A pad's footprint (PointLoads footprint) is a disc of radius r on the flank with a cone-shaped
+# pressure, weight pi r^2 / 3 in skin area. Where the disc reaches past the cage's edge (an arm
+# rest below the costal margin) the ribs take only the covered part and the rest goes into the
+# abdomen: measured over the lateral cage (z -150..70 mm, x -80..40 mm in the thorax frame) the
+# nodes' tributary areas sum to 0.78-1.05 of the full weight, so 0.8 of it counts as full cover
+# and the nodal discretisation does not thin a pad in the middle of the flank.
+FULL_FOOTPRINT_COVERAGE = 0.8
 
 
 def spread_point_forces(geom, skin, points, forces, radius_m, footprint=False):
     """Node forces (n, 3) of point forces (k, 3) at points (k, 3) spread over the skin points
-    (n, 3), and a (k,) mask of the forces that found no skin (see point_loads).
+    (n, 3), and the (k,) share of each force that found no skin (see point_loads): 1 for a
+    force that missed, for a pad footprint only partly on the skin the part off it, else 0.
 
     A replay calls this every substep: the distances of all points to all skin points come out
     of one pass, by coordinate ((k, n) arrays; numpy is slow on a trailing axis of 3), and zero
@@ -558,10 +572,10 @@ def spread_point_forces(geom, skin, points, forces, radius_m, footprint=False):
     whether a node takes load.
     """
     node_forces = np.zeros((len(skin), 3))
-    missed = np.zeros(len(points), bool)
+    off_skin = np.zeros(len(points))
     active = forces.any(axis=1).nonzero()[0]  # (1-d .nonzero(): np.flatnonzero's overhead)
     if not len(active):
-        return node_forces, missed
+        return node_forces, off_skin
     p, f = points[active], forces[active]
     if footprint:
         dist, facing = _footprint_distances(geom, skin, p, f, radius_m)
@@ -573,15 +587,20 @@ def spread_point_forces(geom, skin, points, forces, radius_m, footprint=False):
         dz = skin[:, 2] - p[:, 2, None]
         dist = np.sqrt(dx * dx + dy * dy + dz * dz)
         within = dist < radius_m  # the facing test follows only for points with skin in reach
-    missed[active] = True  # until a point finds skin
+    off_skin[active] = 1.0  # until a point finds skin
+    full_weight = FULL_FOOTPRINT_COVERAGE * np.pi * radius_m**2 / 3.0  # of the cone kernel
     for i in within.any(axis=1).nonzero()[0]:
         # skin the force pushes into
         idx = (within[i] if footprint else within[i] & (geom.normal @ f[i] < 0.0)).nonzero()[0]
         if len(idx):
-            missed[active[i]] = False
+            off_skin[active[i]] = 0.0
             w = geom.area_m2[idx] * (1.0 - dist[i][idx] / radius_m)
-            node_forces[idx] += (w / np.add.reduce(w))[:, None] * f[i]  # w.sum(), less overhead
-    return node_forces, missed
+            total = np.add.reduce(w)  # w.sum(), less overhead
+            if footprint and total < full_weight:
+                off_skin[active[i]] = 1.0 - total / full_weight
+                total = full_weight
+            node_forces[idx] += (w / total)[:, None] * f[i]
+    return node_forces, off_skin
 
 
 def _footprint_distances(geom, skin, points, forces, radius_m):
