@@ -1,3 +1,7 @@
+# Earlier model: this search (and its report) ran with the yaw axis at the resting thorax
+# (buck_motion.yaw_axis_mm [-200, 0]) and before pad footprints were limited to their part on the
+# cage (ribcage.loads.FULL_FOOTPRINT_COVERAGE); rerun now, it varies the current model. The
+# configs' calibration: config/calibration_search_coverage*.yaml.
 # Bounded search space for the phase-5 calibration (workflow/scripts/calibration_search.py) of
 # the crushable side structure (buck/padding.py): door and arm-rest foam (plateau, stroke, panel,
 # damping), arm-rest geometry, door trim position, the arm-to-chest share, the spine's axial twist

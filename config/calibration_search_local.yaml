@@ -1,3 +1,7 @@
+# Earlier model: this search (and its report) ran with the yaw axis at the resting thorax
+# (buck_motion.yaw_axis_mm [-200, 0]) and before pad footprints were limited to their part on the
+# cage (ribcage.loads.FULL_FOOTPRINT_COVERAGE); rerun now, it varies the current model. The
+# configs' calibration: config/calibration_search_coverage*.yaml.
 # Local search around the calibrated point (point 14 of config/calibration_search.yaml's run,
 # RMSE 0.137): +-10 % of each global range. Scored on the mean DOE table over door-trim shifts
 # of -2, 0 and +2 mm (threshold cells swing with millimetres of placement):

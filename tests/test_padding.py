@@ -80,9 +80,11 @@ def test_bad_crush_blocks_name_the_key():
         CrushLaw.from_config(cfg, "interior.arm_rest")
 
 
-def _oblique(catalogue, cfg, basis, crush):
+def _oblique(catalogue, cfg, basis, crush, arm_to_chest_share=None):
     """Near-side -45 deg / 40 km/h at nominal parameters, the door and arm rest as given."""
     cfg = copy.deepcopy(cfg)
+    if arm_to_chest_share is not None:
+        cfg["interior"]["arm_to_chest_share"] = arm_to_chest_share
     for part in ("door", "arm_rest"):
         if crush is None:
             cfg["interior"][part].pop("crush", None)
@@ -95,16 +97,19 @@ def _oblique(catalogue, cfg, basis, crush):
 def test_crushable_arm_rest_caps_the_side_force(catalogue, cfg, basis):
     """The penalty contact returns the torso's lateral energy as a force that grows with impact
     speed; foam crushing at 3 kN per contact patch (abdomen and thorax) with stroke to spare
-    holds the force near the plateau while the torso still reaches the side structure."""
+    holds the force near the plateau while the torso still reaches the side structure. The arm's
+    door load is left out of the chest force here (share 0) to see the trunk's patches alone."""
     crush = dict(PAD["crush"], stroke_mm=80.0)
-    penalty = _oblique(catalogue, cfg, basis, None)
-    padded = _oblique(catalogue, cfg, basis, crush)
+    penalty = _oblique(catalogue, cfg, basis, None, arm_to_chest_share=0.0)
+    padded = _oblique(catalogue, cfg, basis, crush, arm_to_chest_share=0.0)
     assert penalty.status == "ok" and padded.status == "ok"
     assert padded.peaks["side_structure_contact"]
     f_penalty = penalty.peaks["side_structure_force_kn"]
     f_padded = padded.peaks["side_structure_force_kn"]
     assert f_padded < 0.7 * f_penalty
-    assert f_padded <= 2 * 3.0 + 0.2  # two torso links on the plateau, no panel reached
+    # at most three trunk patches on their plateau (thorax on the trim and on the arm rest,
+    # abdomen on the arm rest), no panel reached (its 1000 kN/m would add kilonewtons per cm)
+    assert f_padded <= 3 * 3.0 + 0.2
     # the torso still reaches the pad at the same moment
     t_pen, t_pad = (r.peaks["side_structure_contact_ms"] for r in (penalty, padded))
     assert abs(t_pad - t_pen) < 3.0

@@ -46,6 +46,16 @@ AGES = (30.0, 70.0)
 CALIBRATED = [
     (
         BUCK_CONFIG,
+        ("buck_motion", "yaw_axis_mm"),
+        "x 0-250 at y -375 (searched; was [-200, 0], the resting thorax)",
+        "mm from the H-point, [x, y]",
+        "the vehicle's yaw axis: on its centreline (W20 ~ 350-375 mm from the driver's) and "
+        "ahead of the H-point, where the centre of gravity and the airbag control module sit; "
+        "behind the steering hub (x 280 mm) so that nose-left yaw carries the airbag outboard "
+        "with the occupant (study.md); the driver's door, behind it, swings into the occupant",
+    ),
+    (
+        BUCK_CONFIG,
         ("interior", "arm_rest", "protrusion_mm"),
         "50-100 (tried 60, 75, 80, 90, then searched; was 60, then 90)",
         "mm proud of the door trim",
@@ -96,10 +106,10 @@ CALIBRATED = [
     (
         BUCK_CONFIG,
         ("interior", "arm_to_chest_share"),
-        "0-1 (searched; was 0)",
+        "0-1 (searched; was 0, then 0.438)",
         "-",
         "share of a door load on the upper arm that presses the arm onto the lateral chest "
-        "(the rest goes through the shoulder)",
+        "(the rest goes through the shoulder); near 1 the arm is a spacer between trim and ribs",
     ),
     (
         BUCK_CONFIG,
@@ -171,16 +181,6 @@ def run(
     return peaks, doe.reset_index(drop=True)
 
 
-def mechanism_onset(doe: pd.DataFrame) -> pd.Series:
-    """Per delta-V: the smallest |PDOF| at which the side structure contributes (II or I+II)."""
-    sub = doe[np.isclose(doe["age_years"], 30.0)]
-    out = {}
-    for dv, rows in sub.groupby("delta_v_kmh"):
-        hit = rows[rows["mechanism"].isin(["II", "I+II"])]
-        out[float(dv)] = float(hit["pdof_deg"].max()) if len(hit) else np.nan
-    return pd.Series(out, name="mechanism_ii_from_pdof_deg")
-
-
 def strain_table(peaks: pd.DataFrame) -> str:
     cols = ["delta_v_kmh", "pdof_deg", "mechanism", "side_share_ii", "side_structure_force_kn",
             "side_structure_contact_ms", "thorax_yaw_at_side_contact_deg", "chest_deflection_mm",
@@ -204,7 +204,7 @@ def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
     rmse = mech.rmse_vs_published(doe)
     diff = model - published
     dv50 = mech.dv50_by_pdof(doe, 30.0)
-    onset = mechanism_onset(doe)
+    onset = mech.mechanism_onset(doe)
     buck, cage = load_yaml(BUCK_CONFIG), load_yaml(RIBCAGE_CONFIG)
     out = ["# Phase-5 calibration: near-side oblique DOE vs the thesis\n\n",
            "Written by `python workflow/scripts/calibrate_ribcage.py` (do not edit by hand). "
@@ -228,12 +228,15 @@ def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
            "\nSide-structure share of the expected fractured ribs:\n\n",
            mech.markdown_table(peaks.pivot(index="pdof_deg", columns="delta_v_kmh",
                                            values="side_share_ii").sort_index(ascending=False)),
-           "\nMechanism II (or I+II) from PDOF (smallest |PDOF| per delta-V; published: between "
-           "-25 and -35 deg, at smaller angles for higher delta-V):\n\n",
+           "\nMechanism II (or I+II) from PDOF (smallest |PDOF| per delta-V among the cells with "
+           f"at least {mech.ONSET_MIN_EXPECTED_NFR:g} expected fractured rib at age 30; published: "
+           "between -25 and -35 deg, at smaller angles for higher delta-V):\n\n",
            "| dV (km/h) | " + " | ".join(f"{v:g}" for v in onset.index) + " |\n",
            "|---" * (len(onset) + 1) + "|\n",
            "| from PDOF | " + " | ".join("none in the cells run" if not np.isfinite(v) else f"{v:g}"
                                          for v in onset) + " |\n",
+           "\nAs published (`mechanisms.onset_matches_published`): "
+           f"**{'yes' if mech.onset_matches_published(onset) else 'no'}**.\n",
            "\n## Delta-V at 50 % AIS3+ risk, 30-year-old\n\n",
            "| PDOF | model (km/h) | published (km/h) |\n|---|---|---|\n"]  # fmt: skip
     for pdof, v in dv50.items():
@@ -263,7 +266,66 @@ def document(peaks: pd.DataFrame, doe: pd.DataFrame) -> str:
 
 
 NOTES = """
-## The calibration (crushable side structure)
+## The calibration (vehicle yaw axis, pad footprints on the cage)
+
+Two changes to the model came before this calibration; with both, every search point runs every
+cell (no unstable cage in the 100 local and fine points), and mechanism II starts at a smaller
+angle for higher delta-V.
+
+* Pad footprints on the cage (`ribcage.loads.FULL_FOOTPRINT_COVERAGE`, docs/ribcage.md): a door
+  or arm-rest load whose footprint reaches past the cage's edge loads the ribs only with the
+  part of it on the skin; the rest goes to the thorax directly (the abdomen). Before, the whole
+  force went onto the few edge nodes the footprint found. With the previous calibration's configs
+  this alone moves the RMSE from 0.146 to 0.349 (-35 deg / 40 km/h 0.56 -> 0.02, -45 deg / 50
+  km/h 1.00 -> 0.36): its mechanism II came from loads concentrated on the cage's edges (the
+  upper arm at the shoulder onto ribs 2-3, the arm rest onto the tip of floating rib 12). With the
+  present configs and the old spreading, 4 of the 20 runs end with the tip of outboard rib 12
+  past the 150 mm failure limit (-45 deg at 40-60 km/h, -15 deg / 80 km/h at 138 ms) and the -35
+  and -45 deg rows saturate at 0.99-1.00 from 30 km/h.
+* The vehicle's yaw axis (`buck_motion.yaw_axis_mm`, docs/buck.md): on the vehicle centreline
+  (y -375 mm) ahead of the H-point instead of at the resting thorax [-200, 0]. A nose-left yaw
+  then swings the driver's door into the occupant and moves the hub rearward, both growing with
+  delta-V (the yaw rate is the yaw factor x delta-V(t)). With the present configs and the axis
+  back at [-200, 0] the RMSE is 0.185 and the onset is not as published (-35 deg at 60 km/h
+  between -25 deg at 50 and 70 km/h).
+* Searches (every one scored on the 20-cell DOE, `--set buck:buck_motion.yaw_axis_mm.1=-375`):
+  screening over the global bounds plus the axis x (config/calibration_search_coverage.yaml,
+  docs/calibration_search_coverage.md: 120 points, seed 31, one door placement): 112 run every
+  cell, best 0.187, median 0.341; the axis x has rho +0.02 with the RMSE. Local around its point
+  42 (+-12 % of each range, config/calibration_search_coverage_local.yaml: 60 points, seed 32):
+  all run, best 0.131, median 0.213, best with the onset as published 0.136. Fine around that
+  search's point 5 (+-5 %, config/calibration_search_coverage_fine.yaml: 40 points, seed 33,
+  scored on the mean table over door shifts of -2 / 0 / +2 mm): all run, 32 with the onset as
+  published, best 0.121 (point 7; worst single shifted DOE 0.147); the door stroke has rho +0.62.
+* The configs hold point 7 at 4 significant digits: yaw axis x 101.1 mm, door trim 371.6 mm with
+  7.05 kN foam over 17.0 mm, arm rest 57.9 mm proud at 249.8-329.8 mm with 5.17 kN foam over
+  20.7 mm, pad damping 11.2 kNs/m^2, arm-to-chest share 0.957, cortical thickness x1.010 (the
+  nominal cortex again). RMSE 0.130; with the door trim moved by -2 / -1 / 0 / +1 / +2 mm 0.145 /
+  0.131 / 0.130 / 0.130 / 0.135, and the mean of those five tables 0.123.
+* Onset (cells with at least one expected fractured rib, age 30; `mechanisms.mechanism_onset`):
+  -35 deg at 30 km/h, -25 deg from 40 km/h up. The -25 / 30 km/h cell counts as I+II but carries
+  0.53 expected fractured ribs (risk 0.01) and is left out of the onset. At -25 deg mechanism II
+  is the upper arm pressed between the door and the chest: its door force is 3.9 / 9.1 / 6.3 /
+  7.4 / 10.5 / 12.3 kN at 30-80 km/h, so the 17 mm door foam bottoms at 40 km/h but not at 50
+  (side share 0.77 at 40 km/h, 0.35-0.45 at 50-80).
+* Where the strain goes: the peak outboard strain is on ribs 2-3 in most cells (the arm beside
+  the upper chest for mechanism II, the belt for mechanism I). The arm rest now bends ribs 9-11:
+  5.0 / 5.9 % at -45 deg / 50 / 60 km/h and 1.0-2.1 % at -35 deg from 50 km/h (the previous
+  calibration: at most 1.6 %); floating rib 12 reaches 2.3-7.3 % at -35 and -45 deg from 50 km/h.
+* Left: -25 deg / 40 km/h is 0.21 against 0.00 (the arm bottoming the door foam, above);
+  -35 deg / 40 km/h 0.19 against 0.59 and -45 deg / 40 km/h 0.46 against 0.70, so the
+  jump between 30 and 40 km/h at the steep angles comes 10 km/h late; -15 deg / 70 km/h 0.57
+  against 0.68. Delta-V at 50 % risk: 67.5 / 58.8 / 44.8 / 40.8 km/h at -15 / -25 / -35 / -45
+  deg against the published 62-65 (-15, -25) and 37-38 (-35, -45).
+* Cost in the phase-4 validation (`snakemake -c2 validate`, default config, field data from the
+  shared NASS/CDS copy): simulated AIS3+ dV50 on WinSMASH delta-V 55.3 km/h at age 30 and 40.8
+  at age 70 (previous calibration 56.0 / 42.1, field MAIS3+ 62.8 / 53.2, corrected for 50 %
+  under-reporting 53.7 / 44.4); 5 of 1000 runs flagged (3 deep penetrations, 2 unstable cages;
+  was 9 with 7 unstable); full-regression PDOF coefficient -0.075 per deg (was -0.087).
+
+## Previous calibration (crushable side structure, axis at the resting thorax, RMSE 0.146)
+
+The numbers in this section are from that model (before the two changes above).
 
 * Physics: the door trim and the arm rest are crushable foam pads (`buck/padding.py`,
   `interior.<part>.crush` in config/buck.yaml): the elastic rise up to the crush plateau, the
@@ -502,7 +564,12 @@ def main(argv=None) -> int:
     print("published:\n", mech.published_table().to_string())
     print("mechanism:\n", mech.layout_table(doe, "mechanism").to_string())
     print("dV50 (age 30):\n", mech.dv50_by_pdof(doe, 30.0).round(1).to_string())
-    print("mechanism II from PDOF:\n", mechanism_onset(doe).to_string())
+    onset = mech.mechanism_onset(doe)
+    print("mechanism II from PDOF:\n", onset.to_string())
+    print(
+        "onset as published (-25..-35 deg, smaller angle at higher delta-V):",
+        mech.onset_matches_published(onset),
+    )
     if not args.quick:
         print(f"RMSE over the published cells: {mech.rmse_vs_published(doe):.3f}")
     if (not args.quick or args.write) and not args.no_write and not trial:
