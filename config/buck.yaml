@@ -26,16 +26,16 @@ buck_motion:
   # yaw axis point but does not rotate: pybullet gravity = g - a(t) of that point. Yaw turns the
   # kinematic interior about the vertical axis through it.
   gravity_mps2: 9.81
-  # Vertical yaw axis (buck x, y), mm from the driver's H-point: the vehicle's, on its centreline
-  # (y = -375 mm, the W20 offset of the driver's centreline) and ahead of the H-point, where a
-  # car's centre of gravity and its airbag control module (whose accelerometer gives the EDR
-  # pulse) sit. x calibrated (docs/calibration.md) inside 0-250 mm: a mid-size car's centre of
-  # gravity lies a few decimetres ahead of the front-seat H-point, and the axis must stay behind
-  # the steering hub (x 280 mm) so that nose-left yaw carries the airbag outboard with the
-  # occupant, as the thesis describes. A nose-left yaw then swings the driver's door, behind the
-  # axis, into the occupant and moves the hub rearward (the struck side stops harder).
-  # (Was [-200, 0], the resting thorax, before the phase-5 recalibration.)
-  yaw_axis_mm: [101.1, -375.0]
+  # Vertical yaw axis (buck x, y), mm from the driver's H-point: the buck turns around the
+  # occupant (thesis), so the axis lies on the driver's centreline inside the seated occupant's
+  # footprint, ahead of the H-point over the thighs. x calibrated (docs/calibration.md) inside
+  # 0-250 mm, behind the steering hub (x 280 mm) so that nose-left yaw carries the airbag
+  # outboard with the occupant, as the thesis describes; the driver's door beside the chest,
+  # behind the axis, then swings into the occupant, more so at higher delta-V. (Was [-200, 0],
+  # the resting thorax, before the phase-5 recalibration. An axis on the vehicle centreline,
+  # y -375, moves the hub rearward with yaw, and removing yaw then lowered the expected number of
+  # fractured ribs in near-frontal crashes, against the thesis: docs/calibration.md.)
+  yaw_axis_mm: [91.13, 0.0]
   ip_intrusion_profile:          # chosen: LPINTR is the left-IP value; the three beam points get
     y_left_mm: 400.0             #   fractions of it (near-side intrusion is largest at the door)
     y_mid_mm: -375.0             #   vehicle centreline (Macey & Wardle W20 ~ 350-375 mm)
@@ -93,40 +93,40 @@ interior:
   # pybullet's own contact remains (head, forearms, legs).
   door:
     # searched 360-420 mm around the derived 390 (W3/2 - W20 = 1475/2 - 350, Macey & Wardle,
-    # medium car; 350 in a medium SUV); calibrated 371.6
-    y_trim_mm: 371.6
+    # medium car; 350 in a medium SUV); calibrated 371.4
+    y_trim_mm: 371.4
     x_range_mm: [-600.0, 800.0]
     z_range_mm: [-150.0, 560.0]  # waist line ~560 mm above the H-point (chosen)
     stiffness_kn_per_m: 150.0    # chosen: padded trim over the inner door panel
     damping_kns_per_m: 2.0
     crush:                       # searched: plateau 2-8 kN, stroke 15-60 mm
-      plateau_kn: 7.053
-      stroke_mm: 16.99
+      plateau_kn: 6.915
+      stroke_mm: 19.09
       panel_stiffness_kn_per_m: 1764.0   # searched 300-2000 (inner door panel)
       unload_stiffness_kn_per_m: 1000.0  # chosen: crushed foam does not spring back
-      damping_kns_per_m2: 11.2           # searched 0-20 (Hunt-Crossley, zero at first touch)
+      damping_kns_per_m2: 10.54          # searched 0-20 (Hunt-Crossley, zero at first touch)
   arm_rest:
     # protrusion: searched 50-100 mm (production door arm rests stand ~5-10 cm proud of the
-    # trim); calibrated 57.87. The gap to the arm rest sets the delta-V and PDOF at which
+    # trim); calibrated 57.15. The gap to the arm rest sets the delta-V and PDOF at which
     # mechanism II starts.
-    protrusion_mm: 57.87
-    # height: searched top 300-360 mm above the H-point, 80 mm tall; calibrated 249.8-329.8. It
+    protrusion_mm: 57.15
+    # height: searched top 300-360 mm above the H-point, 80 mm tall; calibrated 247.8-327.8. It
     # spans the surrogate's lateral ribs 9-11 where the torso meets it, the ribs the thesis
     # reports arm-rest impacts bending.
-    z_range_mm: [249.8, 329.8]
+    z_range_mm: [247.8, 327.8]
     x_range_mm: [-350.0, 300.0]
     stiffness_kn_per_m: 350.6    # searched 100-400 (elastic rise of the foam)
     damping_kns_per_m: 2.0
     crush:                       # searched: plateau 1-6 kN, stroke 10-60 mm
-      plateau_kn: 5.172
-      stroke_mm: 20.74
+      plateau_kn: 4.8
+      stroke_mm: 21.12
       panel_stiffness_kn_per_m: 1764.0
       unload_stiffness_kn_per_m: 1000.0
-      damping_kns_per_m2: 11.2
+      damping_kns_per_m2: 10.54
   # share of a door / arm-rest load on an upper arm that presses the arm onto the lateral chest
-  # (the rest goes through the shoulder); searched 0-1, calibrated 0.9569: the arm is a spacer
+  # (the rest goes through the shoulder); searched 0-1, calibrated 0.9806: the arm is a spacer
   # between the trim and the chest, so nearly all of its door load reaches the ribs
-  arm_to_chest_share: 0.9569
+  arm_to_chest_share: 0.9806
   b_pillar:
     x_range_mm: [-470.0, -350.0]
     y_inner_mm: 400.0

@@ -1,3 +1,5 @@
+# Vehicle-centreline yaw axis (--set buck:buck_motion.yaw_axis_mm.1=-375), since dropped for the
+# driver's centreline (config/calibration_search_driver_axis.yaml, docs/calibration.md).
 # Search after two changes to the model: the vehicle yaw axis on the vehicle centreline ahead of
 # the H-point (buck_motion.yaw_axis_mm = [x, -375], x searched) instead of at the resting thorax,
 # and side-pad footprints that load the ribs only with the part of them on the cage

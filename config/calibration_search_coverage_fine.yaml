@@ -1,3 +1,5 @@
+# Vehicle-centreline yaw axis (--set buck:buck_motion.yaw_axis_mm.1=-375), since dropped for the
+# driver's centreline (config/calibration_search_driver_axis.yaml, docs/calibration.md).
 # Fine search around point 5 of config/calibration_search_coverage_local.yaml's run (RMSE 0.138,
 # mechanism II onset as published), +-5 % of each screening range, scored on the mean DOE table
 # over door shifts of -2, 0 and +2 mm:

@@ -1,3 +1,5 @@
+# Vehicle-centreline yaw axis (--set buck:buck_motion.yaw_axis_mm.1=-375), since dropped for the
+# driver's centreline (config/calibration_search_driver_axis.yaml, docs/calibration.md).
 # Local search around point 42 of config/calibration_search_coverage.yaml's screening run
 # (RMSE 0.187; +-12 % of each range, clipped to it), one door placement:
 #   python workflow/scripts/calibration_search.py --jobs 2 --points 60 --seed 32 \

@@ -161,7 +161,7 @@ free_parameters:
     nominal: 1.0
     bounds: [0.85, 1.15]     # rib section size, ~ +-1.5 population SD (Holcombe & Huang 2023)
   cortical_thickness_scale:
-    nominal: 1.010           # calibrated (docs/calibration.md): 1.41 mm on the 1.4 mm mean
+    nominal: 1.022           # calibrated (docs/calibration.md): 1.43 mm on the 1.4 mm mean
     bounds: [0.65, 1.35]     # Holcombe et al. 2019: 0.9-2.6 mm around the 1.4 mm mean
   visceral_damping_scale:
     nominal: 1.0

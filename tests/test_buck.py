@@ -146,10 +146,11 @@ def test_door_further_away_delays_contact(oblique45, catalogue, cfg, basis):
 
 
 def test_yaw_axis_turns_the_airbag_outboard_and_the_door_into_the_occupant(cfg):
-    """The configured yaw axis (the vehicle's, on its centreline ahead of the H-point): a
-    nose-left yaw of a near-side crash carries the steering hub outboard, with the occupant, and
-    towards the driver, and swings the door beside the resting chest inboard, into the occupant
-    (study.md Phase 3: the interior turns under the occupant, the airbag follows)."""
+    """The configured yaw axis (on the driver's centreline, ahead of the H-point, behind the
+    hub): a nose-left yaw of a near-side crash carries the steering hub outboard, with the
+    occupant, without moving it towards the driver, and swings the door beside the resting chest
+    inboard, into the occupant (study.md Phase 3: the interior turns under the occupant, the
+    airbag follows)."""
     from stochbuck.buck.world import YawFrame
 
     frame = YawFrame(np.asarray(cfg["buck_motion"]["yaw_axis_mm"], float) * 1e-3)
@@ -158,7 +159,7 @@ def test_yaw_axis_turns_the_airbag_outboard_and_the_door_into_the_occupant(cfg):
     chest_door = np.array([-0.2, cfg["interior"]["door"]["y_trim_mm"] * 1e-3, 0.45])
     hub_moved = frame.to_sim(hub) - hub
     door_moved = frame.to_sim(chest_door) - chest_door
-    assert hub_moved[1] > 0.002 and hub_moved[0] < -0.02
+    assert hub_moved[1] > 0.002 and abs(hub_moved[0]) < 0.005
     assert door_moved[1] < -0.01
 
 
