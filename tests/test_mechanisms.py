@@ -10,8 +10,6 @@ import pytest
 
 from stochbuck import mechanisms as mech
 from stochbuck import risk
-from stochbuck.buck import load_buck_config
-from stochbuck.pulse import load_pulse_basis
 from stochbuck.ribcage import RibCage
 
 REPO = Path(__file__).resolve().parents[1]
@@ -141,9 +139,7 @@ def test_layout_and_writers(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def reduced_doe(catalogue):
-    cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+def reduced_doe(catalogue, cfg, basis):
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
     grid = mech.doe_grid((30.0, 50.0, 70.0), (-15.0, -45.0), excluded_cells=[(-45.0, 70.0)])
     return grid, mech.run_doe(grid, catalogue, cfg, basis, cage, ages=(30.0, 70.0))
@@ -240,14 +236,12 @@ def test_side_pad_footprint_past_the_cage_edge_loads_the_ribs_with_its_covered_p
     assert mid > edge > below
 
 
-def test_calibrated_doe_reproduces_the_published_table(catalogue):
+def test_calibrated_doe_reproduces_the_published_table(catalogue, cfg, basis):
     """The calibration target (issue 4): the full phase-5 DOE at nominal parameters (20 cells,
     age 30, AIS3+) lies within an RMSE of 0.15 of the thesis' table; the frontal row on its own
     too; mechanism II carries the -35 and -45 deg rows from 40 km/h on and never the -15 deg row,
     and it starts between -25 and -35 deg, at the smaller angle for the higher delta-V. The
     table, the per-run loads and how robust the fit is are in docs/calibration.md."""
-    cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
     peaks, doe = mech.run_doe(mech.doe_grid(), catalogue, cfg, basis, cage, ages=(30.0,))
     assert (peaks["status"] == "ok").all()
