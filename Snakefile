@@ -1,22 +1,11 @@
 # stochbuck: a population of near-side frontal crashes, phase by phase (see README.md).
 
-import sys
-from pathlib import Path
-
 from snakemake.utils import min_version
 
 min_version("9.0")
 
-# The domain package lives beside the rule scripts; the Snakefile checks config with it.
-sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
-from stochbuck.settings import check_config  # noqa: E402
-from stochbuck.parameters import fitted_parameter_names  # noqa: E402
-
 
 configfile: "config/config.yaml"
-
-
-check_config(config, "config")
 
 
 include: "workflow/rules/common.smk"

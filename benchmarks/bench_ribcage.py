@@ -24,7 +24,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
-from stochbuck.ribcage import Airbag, Belt, RibCage, SidePlane  # noqa: E402
+from stochbuck.ribcage import AirbagLoad, BeltLoad, RibCage, SidePlane  # noqa: E402
 from stochbuck.ribcage.loads import BeltState  # noqa: E402
 from stochbuck.ribcage.replay import replay_history  # noqa: E402
 
@@ -51,8 +51,8 @@ def loads_at(t_s: float, belt_state: BeltState | None = None) -> list:
     bag = np.clip((t_s - 0.03) / 0.02, 0.0, 1.0) * np.clip((0.11 - t_s) / 0.04, 0.0, 1.0)
     door_y = 0.20 - 0.4 * max(t_s - 0.07, 0.0)
     return [
-        Belt(BELT_PATH_M, 4000.0 * ramp, state=belt_state),
-        Airbag(np.array([0.38, 0.0, -0.02]), 0.30, 4.0e4 * bag),
+        BeltLoad(BELT_PATH_M, 4000.0 * ramp, state=belt_state),
+        AirbagLoad(np.array([0.38, 0.0, -0.02]), 0.30, 4.0e4 * bag),
         SidePlane(np.array([0.0, door_y, 0.0]), np.array([0.0, -1.0, 0.0]), 2.0e6, 2.0e3),
     ]
 
@@ -108,7 +108,7 @@ def buck_histories(n_samples: int, seed: int) -> tuple[list, list]:
     from stochbuck.buck.run import settled_state
     from stochbuck.buck.world import new_client
     from stochbuck.design import sample_design
-    from stochbuck.parameters import load_parameter_catalogue
+    from stochbuck.config.catalogue import load_parameter_catalogue
     from stochbuck.pulse import load_pulse_basis
 
     cfg = load_buck_config(REPO / "config" / "buck.yaml")

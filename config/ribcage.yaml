@@ -1,4 +1,4 @@
-# Rib cage spring network (issue 4): geometry, section properties, stiffness, damping.
+# Rib cage spring network: geometry, section properties, stiffness, damping.
 #
 # Frame: the buck's thorax segment frame (stochbuck.buck.occupant): origin at the thorax centre of
 # mass on the torso line, x forward (normal to the torso line), y left = outboard for the
@@ -128,7 +128,7 @@ soft_tissue:
   # Optional one-sided support of those nodes by the (incompressible) abdominal contents once a
   # node is pushed inward, against its outward normal, deeper than the onset; integrated
   # explicitly (per node ~1e4 N/m against ~6 g, well inside the 0.25 ms replay substep's limit).
-  # 0 = off (the default model). docs/calibration.md records what it did in the calibration.
+  # 0 = off in the default model.
   abdominal_bottoming_onset_mm: 40.0
   abdominal_bottoming_n_per_m3: 0.0
   # Chest wall mass moving with the nodes (bone, intercostal muscle, part of the pectoral flesh);
@@ -147,8 +147,7 @@ integrator:
   # per time step size; restraint loads are evaluated explicitly from the current node state.
   max_displacement_mm: 150.0   # chosen: beyond ~ 65 % of chest depth the state is flagged unstable
 
-# Physically bounded free parameters for the later calibration (multipliers on the nominal values
-# above unless stated). `RibCage.from_config(cfg, overrides={name: value})` applies them; values
+# Physically bounded free parameters (multipliers on the nominal values above unless stated). `RibCage.from_config(cfg, overrides={name: value})` applies them; values
 # outside the bounds raise.
 free_parameters:
   cartilage_stiffness_scale:
@@ -161,7 +160,7 @@ free_parameters:
     nominal: 1.0
     bounds: [0.85, 1.15]     # rib section size, ~ +-1.5 population SD (Holcombe & Huang 2023)
   cortical_thickness_scale:
-    nominal: 1.022           # calibrated (docs/calibration.md): 1.43 mm on the 1.4 mm mean
+    nominal: 1.022           # fitted to the phase-5 DOE table (docs/calibration.md): 1.43 mm
     bounds: [0.65, 1.35]     # Holcombe et al. 2019: 0.9-2.6 mm around the 1.4 mm mean
   visceral_damping_scale:
     nominal: 1.0

@@ -21,7 +21,7 @@ def repo() -> Path:
 
 @pytest.fixture(scope="session")
 def catalogue():
-    from stochbuck.parameters import load_parameter_catalogue
+    from stochbuck.config.catalogue import load_parameter_catalogue
 
     return load_parameter_catalogue(REPO / "config" / "parameters.yaml")
 

@@ -1,7 +1,16 @@
+# Loads and checks the config, then the helpers every rules file shares: which optional inputs
+# a phase needs and the hash of the physics code.
+
 import hashlib
+import sys
 from pathlib import Path
 
-# Shared helpers for the rules: paths and which optional inputs a phase needs.
+# The domain package lives beside the rule scripts.
+sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+from stochbuck.config import check_config, fitted_parameter_names  # noqa: E402
+
+# Fills the schema defaults and raises a ConfigError naming the offending key.
+check_config(config, "config")
 
 FITTED_YAW_FILE = "results/fitting/fitted_yaw_scale.yaml"
 

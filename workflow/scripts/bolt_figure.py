@@ -5,8 +5,8 @@ import sys
 sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
 sys.stderr = open(snakemake.log[0], "w")
 
-from stochbuck.bolt import bolt_monte_carlo  # noqa: E402
-from stochbuck.plots import plot_bolt_monte_carlo  # noqa: E402
+from stochbuck.design.bolt import bolt_monte_carlo  # noqa: E402
+from stochbuck.design.plots import plot_bolt_monte_carlo  # noqa: E402
 
 sm = snakemake  # noqa: F821
 stress_mpa, summary = bolt_monte_carlo(**sm.params.bolt)

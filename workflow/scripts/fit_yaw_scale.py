@@ -5,8 +5,8 @@ import sys
 sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
 sys.stderr = open(snakemake.log[0], "w")
 
-from stochbuck import yaw_fit
-from stochbuck.plots import plot_yaw_scale_fit
+from stochbuck.pulse import yaw_fit
+from stochbuck.pulse.plots import plot_yaw_scale_fit
 
 sm = snakemake
 histories = yaw_fit.read_yaw_histories(sm.input.histories)

@@ -9,13 +9,15 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from stochbuck import crash_model, pulse, pulse_plots
+from stochbuck import pulse
+from stochbuck.pulse import crash_model
+from stochbuck.pulse import plots as pulse_plots
 
 sm = snakemake
 n_cases, seed = sm.params.library_cases, sm.params.library_seed
 records = crash_model.pulse_library(n_cases, seed)
 source = (
-    f"stochbuck.crash_model.pulse_library(n_cases={n_cases}, seed={seed}); "
+    f"stochbuck.pulse.crash_model.pulse_library(n_cases={n_cases}, seed={seed}); "
     f"{pulse.DEFAULT_N_POINTS} points, unit-norm eigenvectors, signs by shape effect "
     "(pulse.orient_by_shape); see pulse_basis_lumped_mass.md"
 )

@@ -8,7 +8,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from stochbuck import risk
-from stochbuck.risk_plots import plot_rib_probabilities
+from stochbuck.risk.plots import plot_rib_probabilities
 
 sm = snakemake
 table = pd.read_parquet(sm.input.risk)

@@ -6,7 +6,7 @@ sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an i
 sys.stderr = open(snakemake.log[0], "w")
 
 from stochbuck import risk
-from stochbuck.risk_plots import plot_weibull_fit
+from stochbuck.risk.plots import plot_weibull_fit
 
 sm = snakemake
 fits = {method: risk.fit_weibull(risk.FORMAN_AGE25_POINTS, method) for method in risk.METHODS}

@@ -24,8 +24,8 @@ import numpy as np
 from scipy import optimize
 
 from .. import risk
-from . import RibCage
-from .loads import Belt, Hub
+from .cage import RibCage
+from .loads import BeltLoad, HubLoad
 
 MAX_DEFLECTION_FRACTION = 0.6  # beyond 60 % of chest depth the risk search gives up
 HUB_DIAMETER_M = 0.152  # Kroell / Cavanaugh hub (6 in)
@@ -99,7 +99,7 @@ def hub_indentation(
     else:
         centre = np.array([0.0, *centre_yz_m])
     c0 = first_contact(cage, centre, d, diameter_m)
-    result = cage.solve_static(Hub(c0 + stroke_m * d, d, diameter_m))
+    result = cage.solve_static(HubLoad(c0 + stroke_m * d, d, diameter_m))
     return StaticCase(
         force_n=float(result.load.force_n @ d),
         stroke_mm=stroke_m * 1e3,
@@ -114,7 +114,7 @@ def belt_loading(
 ) -> StaticCase:
     """Quasi-static belt of tension T; force = its posterior pull on the body (cage + shoulder)."""
     cage.reset()
-    result = cage.solve_static(Belt(path_m, tension_n))
+    result = cage.solve_static(BeltLoad(path_m, tension_n))
     return StaticCase(
         force_n=float(-result.load.force_n[0]),
         stroke_mm=float("nan"),
@@ -167,7 +167,7 @@ def pendulum_impact(
     n = int(round(duration_s / dt_s))
     t, force, stroke, defl = (np.zeros(n) for _ in range(4))
     for k in range(n):
-        reaction, _ = cage.step(dt_s, Hub(c0 + s_rel * d, d, diameter_m), a_body * d)
+        reaction, _ = cage.step(dt_s, HubLoad(c0 + s_rel * d, d, diameter_m), a_body * d)
         f = float(cage.last_load.force_n @ d)
         v_imp -= f / mass_kg * dt_s
         a_body = float(reaction @ d) / body_mass_kg

@@ -7,16 +7,16 @@ node offset outward by the soft-tissue thickness). A LoadResult carries the node
 of the load that misses the cage and goes straight to the rigid thorax (`direct_*`, e.g. a belt
 bearing on the shoulder), and the applied resultant force and moment about the thorax origin.
 
-  Belt        the webbing as a taut string of tension T along its route (a polyline from the
+  BeltLoad        the webbing as a taut string of tension T along its route (a polyline from the
               D-ring side to the hip side, given by the buck) over the flesh of the nodes within
               half a belt width of it: the string's height follows from T x curvature = flesh
               pressure, the flesh reaction goes to the nodes under it (see belt_loads).
-  Airbag      a sphere of gauge pressure p: nodes whose skin lies inside it and faces it get
+  AirbagLoad      a sphere of gauge pressure p: nodes whose skin lies inside it and faces it get
               p x tributary area along their inward normal.
   SidePlane   door trim (a plane with optional extent), and
   ArmRest     a cylinder: penalty contact per unit area, in series with the flesh layer, with a
               dashpot on the skin's closing speed (surface at rest in the thorax frame).
-  Hub         a rigid flat disc (pendulum / hub impactor) moving along its axis: flesh-layer
+  HubLoad         a rigid flat disc (pendulum / hub impactor) moving along its axis: flesh-layer
               penalty on the nodes under the disc.
   PointLoads  given forces at given points (e.g. a contact resultant and its centre of
               pressure from the buck), spread over the nodes within a radius.
@@ -135,7 +135,7 @@ def _contact_result(geom, positions, velocities, active, penetration, direction,
 
 
 @dataclass(frozen=True)
-class Belt:
+class BeltLoad:
     """Shoulder belt: path (k, 3) from the D-ring side to the hip side, tension (N).
 
     Pass the same `state` (a BeltState) every step to warm-start the webbing solution and reuse
@@ -152,7 +152,7 @@ class Belt:
 
 
 @dataclass(frozen=True)
-class Airbag:
+class AirbagLoad:
     centre_m: np.ndarray
     radius_m: float
     pressure_pa: float  # gauge
@@ -192,7 +192,7 @@ class ArmRest:
 
 
 @dataclass(frozen=True)
-class Hub:
+class HubLoad:
     """Rigid flat impactor face: centre, unit direction of travel (into the body), diameter."""
 
     face_centre_m: np.ndarray
@@ -512,7 +512,7 @@ def cylinder_contact(geom, positions, velocities, arm: ArmRest) -> LoadResult:
     )
 
 
-def hub_loads(geom, positions, velocities, hub: Hub) -> LoadResult:
+def hub_loads(geom, positions, velocities, hub: HubLoad) -> LoadResult:
     skin = geom.skin_points(positions)
     d = _unit(np.asarray(hub.direction, float))
     rel = skin - np.asarray(hub.face_centre_m, float)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import RibCage
+from .cage import RibCage
 from .loads import PointLoads, spread_point_forces
 
 SOURCES = ("belt", "airbag", "side_structure", "steering_rim")  # buck.thorax.LOAD_SOURCES

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .distributions import Marginal, check_support
-from .schema_check import ConfigError, check_against_schema, load_yaml
+from ..design.distributions import Marginal, check_support
+from .schema import ConfigError, check_against_schema, load_yaml
 
 
 def _check_catalogue(data: dict, source: str) -> dict[str, Marginal]:

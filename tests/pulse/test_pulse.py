@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
+import matplotlib.image
 import numpy as np
 import pytest
+from conftest import REPO
 
-from stochbuck import crash_model, pulse
+from stochbuck import pulse
+from stochbuck.pulse import crash_model
 
-REPO = Path(__file__).resolve().parents[1]
 N_POINTS = 50
 T_NORM = np.linspace(0.0, 1.0, N_POINTS)
 
@@ -322,7 +323,7 @@ def test_published_ev_regressions_from_parameters_yaml():
 
 
 def test_figures_are_written_with_labels_and_legends(tmp_path, library):
-    from stochbuck import pulse_plots
+    from stochbuck.pulse import plots as pulse_plots
 
     basis, eigenvalues, table = pulse.basis_from_records(library)
     kept = table[table["kept"]]
@@ -337,10 +338,21 @@ def test_figures_are_written_with_labels_and_legends(tmp_path, library):
         ),
     }
     for name, fig in figures.items():
-        assert (tmp_path / name).stat().st_size > 10_000
+        # the saved PNG is the drawn figure at the saved resolution
+        image = matplotlib.image.imread(tmp_path / name)
+        width, height = fig.get_size_inches() * 150
+        assert image.shape[:2] == (round(height), round(width))
         for ax in fig.axes:
             assert ax.get_title() and ax.get_xlabel() and ax.get_ylabel()
             assert ax.get_legend() is not None
+    # Figure 26 draws the basis itself; Figure 9's rebuilds approach the pulse as EVs are added
+    vectors = figures["fig26.png"].axes[1].get_lines()
+    for i in range(3):
+        np.testing.assert_array_equal(vectors[i].get_ydata(), basis.eigvecs[i])
+    drawn = [line.get_ydata() for line in figures["fig09.png"].axes[0].get_lines()]
+    # (orthonormal eigenvectors: the least-squares residual never grows with more of them)
+    errors = [np.linalg.norm(rebuild - drawn[0]) for rebuild in drawn[1:]]
+    assert len(errors) == 4 and errors == sorted(errors, reverse=True) and errors[-1] < errors[0]
     # Figure 27 lines are the regression means: at 20 km/h mean + sum (a + b 20) e_i.
     line = figures["fig27.png"].axes[0].get_lines()[0]
     reg = regressions["library"]

@@ -11,7 +11,9 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from stochbuck import cli_risk, risk, risk_plots
+from stochbuck import risk
+from stochbuck.cli import risk as cli_risk
+from stochbuck.risk import plots as risk_plots
 
 STRAIN_COLS = risk.rib_columns()
 

@@ -16,12 +16,12 @@ import math
 import sys
 from pathlib import Path
 
-from . import risk
-from .buck import load_buck_config, run_sample
-from .buck.run import PEAK_COLUMNS, SWITCHES
-from .parameters import load_parameter_catalogue, nominal_sample
-from .pulse import load_pulse_basis
-from .ribcage import RibCage
+from .. import risk
+from ..buck import load_buck_config, run_sample
+from ..buck.run import PEAK_COLUMNS, SWITCHES
+from ..config.catalogue import load_parameter_catalogue, nominal_sample
+from ..pulse import load_pulse_basis
+from ..ribcage import RibCage
 
 JSON_COLUMNS = [c for c in PEAK_COLUMNS if c not in ("head_excursion_mm", "pelvis_excursion_mm")]
 JSON_COLUMNS = JSON_COLUMNS[: PEAK_COLUMNS.index("runtime_s") + 1] + [

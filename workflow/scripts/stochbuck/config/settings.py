@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .distributions import Marginal, check_support
-from .schema_check import ConfigError, check_against_schema, load_yaml
+from ..design.distributions import Marginal, check_support
+from .schema import ConfigError, check_against_schema, load_yaml
 
 
 def check_config(config: dict, source: str = "config") -> dict:

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import special, stats
 
-from .schema_check import ConfigError
+from ..config.schema import ConfigError
 
 # A truncation that keeps less probability than this is almost surely a typo.
 MIN_TRUNCATED_MASS = 1e-9

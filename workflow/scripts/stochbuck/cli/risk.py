@@ -160,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry: `python -m stochbuck.cli_risk risk ...`."""
+    """Stand-alone entry: `python -m stochbuck.cli.risk risk ...`."""
     parser = argparse.ArgumentParser(prog="stochbuck")
     register(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)

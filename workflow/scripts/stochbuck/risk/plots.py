@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from stochbuck.risk import FailureStrainPoints, WeibullFit, age_factor
+from .failure_strain import FailureStrainPoints, WeibullFit, age_factor
 
 STRAIN_TO_MICROSTRAIN = 1e6
 METHOD_LABELS = {"mle": "maximum likelihood", "ls": "least squares (Weibull plot)"}

@@ -7,9 +7,9 @@ import copy
 import pytest
 import yaml
 
-from stochbuck.parameters import load_parameter_catalogue, nominal_sample
-from stochbuck.schema_check import ConfigError
-from stochbuck.settings import check_config
+from stochbuck.config.catalogue import load_parameter_catalogue, nominal_sample
+from stochbuck.config.schema import ConfigError
+from stochbuck.config.settings import check_config
 
 
 @pytest.fixture()

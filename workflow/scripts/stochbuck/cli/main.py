@@ -14,10 +14,12 @@ from pathlib import Path
 
 import yaml
 
-from . import __version__, cli_risk, cli_run_case
-from .parameters import load_parameter_catalogue
-from .schema_check import ConfigError
-from .settings import load_config
+from .. import __version__
+from ..config.catalogue import load_parameter_catalogue
+from ..config.schema import ConfigError
+from ..config.settings import load_config
+from . import risk as cli_risk
+from . import run_case as cli_run_case
 
 VERSIONED_PACKAGES = [
     "snakemake",

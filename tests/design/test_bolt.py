@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from stochbuck.bolt import bolt_monte_carlo, bolt_stress_mpa
+from stochbuck.design.bolt import bolt_monte_carlo, bolt_stress_mpa
 
 
 def test_deterministic_stress_is_one_mpa():

@@ -1,4 +1,4 @@
-"""Figures of the pulse-shape analysis (thesis numbering: 9, 26, 27).
+"""Figures of the pulse phase: pulse shapes (thesis numbering: 9, 26, 27) and the yaw-factor fit.
 
 Each function draws on a new Agg figure, saves it when `path` is given, and returns the figure.
 Shapes are shown normalised (unit duration, unit area), as the basis stores them.
@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from stochbuck.pulse import PulseBasis, project_shapes  # noqa: E402
+from .basis import PulseBasis, project_shapes  # noqa: E402
 
 
 def _finish(fig, path):
@@ -94,3 +94,27 @@ def plot_reconstruction(basis: PulseBasis, shape, n_eigvecs_list=(1, 3, 5, 10), 
     ax.set_ylabel("normalised deceleration a duration / delta-V (-)")
     ax.legend()
     return _finish(fig, path)
+
+
+def plot_yaw_scale_fit(histories: pd.DataFrame, factors: pd.Series, path) -> None:
+    """Measured yaw rate against delta-V per test, with each test's fitted proportional line."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for k, (test_id, rows) in enumerate(histories.groupby("test_id", sort=True)):
+        dv_mps = rows["delta_v_kmh"].to_numpy() / 3.6
+        colour = f"C{k % 10}"
+        ax.plot(dv_mps, rows["yaw_rate_deg_per_s"], ".", ms=3, color=colour)
+        # factor is in (deg/ms)/(m/s) with the SAE sign: deg/s = -1000 * factor * dV in our frame
+        line = -1000.0 * factors[test_id] * np.sort(dv_mps)
+        ax.plot(np.sort(dv_mps), line, "-", lw=1, color=colour)
+    ax.set_xlabel("delta-V [m/s]")
+    ax.set_ylabel("yaw rate [deg/s] (+ = nose to the left)")
+    ax.set_title(
+        f"Yaw rate vs delta-V, {len(factors)} tests: factor {factors.mean():.4f} "
+        f"+- {factors.std(ddof=1):.4f} (deg/ms)/(m/s)"
+    )
+    ax.plot([], [], "k.", label="measured")
+    ax.plot([], [], "k-", label="per-test fit")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

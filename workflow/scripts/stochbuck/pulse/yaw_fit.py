@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .pulse import fit_yaw_scale
+from .yaw import fit_yaw_scale
 
 REQUIRED_COLUMNS = ("test_id", "t_ms", "yaw_rate_deg_per_s", "delta_v_kmh")
 KMH_TO_MPS = 1 / 3.6
@@ -67,5 +67,7 @@ def yaw_scale_entry(factors: pd.Series, source: str) -> dict:
 
 def write_fitted_yaw(entry: dict, path: str | Path) -> None:
     with open(path, "w") as handle:
-        handle.write("# Yaw scale factor fitted by stochbuck.yaw_fit (parameters.yaml format).\n")
+        handle.write(
+            "# Yaw scale factor fitted by stochbuck.pulse.yaw_fit (parameters.yaml format).\n"
+        )
         yaml.safe_dump({"parameters": {"yaw_scale": entry}}, handle, sort_keys=False)

@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from conftest import REPO
 
 from stochbuck import risk
-from stochbuck.ribcage import Airbag, ArmRest, Belt, RibCage
+from stochbuck.ribcage import AirbagLoad, ArmRest, BeltLoad, RibCage
 from stochbuck.ribcage import calibration as cal
 from stochbuck.ribcage.loads import BeltState
 
-REPO = Path(__file__).resolve().parents[1]
 LEVELS = np.arange(1, 13)
 
 # A driver's shoulder belt in the thorax frame: from behind and above the outboard (+y) shoulder,
@@ -28,7 +27,7 @@ SHOULDER_BELT_M = np.array(
         [-0.13, -0.20, -0.56],
     ]
 )
-DRIVER_AIRBAG = Airbag(np.array([0.36, 0.0, -0.02]), 0.30, 3.0e4)
+DRIVER_AIRBAG = AirbagLoad(np.array([0.36, 0.0, -0.02]), 0.30, 3.0e4)
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +49,7 @@ def test_peaks_follow_the_peaks_table_contract(cage):
     peaks = cage.peak_rib_strains()
     assert list(peaks) == risk.rib_columns()
     assert all(v == 0.0 for v in peaks.values())
-    cage.solve_static(Belt(cal.DIAGONAL_BELT_PATH_M, 500.0))
+    cage.solve_static(BeltLoad(cal.DIAGONAL_BELT_PATH_M, 500.0))
     assert cage.ok
     peaks = cage.peak_rib_strains()
     assert all(np.isfinite(v) and v >= 0.0 for v in peaks.values())
@@ -80,7 +79,7 @@ def test_shoulder_belt_and_airbag_load_upper_outboard_and_mid_inboard_ribs(cage)
     # Thesis mechanism I: belt and airbag give an asymmetric pattern, outboard ribs 1-4 (under the
     # shoulder portion of the belt) and inboard ribs 3-6 (where it crosses to the inboard hip).
     cage.reset()
-    result = cage.solve_static([Belt(SHOULDER_BELT_M, 3000.0), DRIVER_AIRBAG])
+    result = cage.solve_static([BeltLoad(SHOULDER_BELT_M, 3000.0), DRIVER_AIRBAG])
     assert result.converged
     inboard, outboard = sides(result.rib_strain)
     assert band(outboard, 1, 4).max() > 2.0 * band(outboard, 9, 12).max()
@@ -186,7 +185,7 @@ def run_event(cage: RibCage, tension_n: float) -> tuple[dict, float, list]:
     for k in range(600):
         ramp = min(k / 300.0, 1.0)
         force, _ = cage.step(
-            1.0e-4, [Belt(SHOULDER_BELT_M, tension_n * ramp, state=state), DRIVER_AIRBAG]
+            1.0e-4, [BeltLoad(SHOULDER_BELT_M, tension_n * ramp, state=state), DRIVER_AIRBAG]
         )
         forces.append(force)
     return cage.peak_rib_strains(), cage.chest_deflection_mm(), forces
@@ -202,7 +201,7 @@ def test_dynamic_run_is_deterministic(cage):
 
 def test_reaction_on_thorax_settles_to_the_applied_load(cage):
     cage.reset()
-    hold = [Belt(cal.DIAGONAL_BELT_PATH_M, 1000.0)]
+    hold = [BeltLoad(cal.DIAGONAL_BELT_PATH_M, 1000.0)]
     for _ in range(600):  # 0.3 s: several visceral relaxation times
         force, moment = cage.step(5.0e-4, hold)
     applied = cage.last_load

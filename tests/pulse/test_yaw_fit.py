@@ -7,9 +7,10 @@ import pandas as pd
 import pytest
 import yaml
 
-from stochbuck import pulse, yaw_fit
-from stochbuck.parameters import load_parameter_catalogue
-from stochbuck.schema_check import ConfigError
+from stochbuck import pulse
+from stochbuck.config.catalogue import load_parameter_catalogue
+from stochbuck.config.schema import ConfigError
+from stochbuck.pulse import yaw_fit
 
 
 def synthetic_histories(factors, rng) -> pd.DataFrame:

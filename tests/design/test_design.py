@@ -8,8 +8,8 @@ import pytest
 import statsmodels.api as sm
 from scipy import special, stats
 
+from stochbuck.config.settings import load_config, population_age_marginal
 from stochbuck.design import latin_hypercube, lhs_columns, sample_design
-from stochbuck.settings import load_config, population_age_marginal
 
 N = 2000
 

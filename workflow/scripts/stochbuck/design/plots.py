@@ -1,4 +1,4 @@
-"""Figures of the foundation phases: design marginals and thesis Figure 2 (bolt)."""
+"""Figures of the design phase: sampled marginals and thesis Figure 2 (bolt Monte Carlo)."""
 
 from __future__ import annotations
 
@@ -79,30 +79,6 @@ def plot_bolt_monte_carlo(stress_mpa: np.ndarray, summary: pd.DataFrame, path) -
         f"Bolt stress, d ~ N(10, 1) mm, {int(row.n_samples):,} samples "
         f"(skewness {row.skewness:.2f})"
     )
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-
-
-def plot_yaw_scale_fit(histories: pd.DataFrame, factors: pd.Series, path) -> None:
-    """Measured yaw rate against delta-V per test, with each test's fitted proportional line."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for k, (test_id, rows) in enumerate(histories.groupby("test_id", sort=True)):
-        dv_mps = rows["delta_v_kmh"].to_numpy() / 3.6
-        colour = f"C{k % 10}"
-        ax.plot(dv_mps, rows["yaw_rate_deg_per_s"], ".", ms=3, color=colour)
-        # factor is in (deg/ms)/(m/s) with the SAE sign: deg/s = -1000 * factor * dV in our frame
-        line = -1000.0 * factors[test_id] * np.sort(dv_mps)
-        ax.plot(np.sort(dv_mps), line, "-", lw=1, color=colour)
-    ax.set_xlabel("delta-V [m/s]")
-    ax.set_ylabel("yaw rate [deg/s] (+ = nose to the left)")
-    ax.set_title(
-        f"Yaw rate vs delta-V, {len(factors)} tests: factor {factors.mean():.4f} "
-        f"+- {factors.std(ddof=1):.4f} (deg/ms)/(m/s)"
-    )
-    ax.plot([], [], "k.", label="measured")
-    ax.plot([], [], "k-", label="per-test fit")
     ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=120)

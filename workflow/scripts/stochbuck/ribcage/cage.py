@@ -1,0 +1,368 @@
+"""The RibCage: the spring network integrated under the restraint loads, its strains, deflection
+and status (see the package docstring for the per-step use)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import risk
+from .geometry import CageGeometry, build_geometry
+from .loads import (
+    LoadResult,
+    moment_sum,
+    no_load,
+)
+from .network import Network, abdominal_nodes, build_network
+from .params import CageParams, build_params, read_config
+from .strain import StrainOperator, build_strain_operator
+
+RIB_NAMES = tuple(risk.rib_columns())  # rib_strain_in_1 .. rib_strain_out_12
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    converged: bool
+    iterations: int
+    rib_strain: np.ndarray  # (24,) m/m
+    chest_deflection_mm: float
+    load: LoadResult
+
+
+class RibCage:
+    def __init__(self, params: CageParams):
+        self.params = params
+        self.geometry: CageGeometry = build_geometry(params)
+        self.network: Network = build_network(self.geometry, params)
+        self.strain_operator: StrainOperator = build_strain_operator(self.network, params)
+        geom = self.geometry
+        self._free_nodes = np.flatnonzero(~geom.fixed)
+        # node -> its three entries in the free-DOF vector (fixed nodes never move)
+        self._free_slot = np.full((geom.n_nodes, 3), -1)
+        self._free_slot[self._free_nodes] = np.arange(3 * len(self._free_nodes)).reshape(-1, 3)
+        self._mass_nodes = self.network.mass_kg[::3]
+        self._bottoming = None
+        if params.abdominal_bottoming_n_per_m3 > 0.0:
+            nodes = np.flatnonzero(abdominal_nodes(geom) & ~geom.fixed)
+            self._bottoming = (
+                self._free_slot[nodes],
+                geom.normal[nodes],
+                params.abdominal_bottoming_n_per_m3 * geom.area_m2[nodes],
+                params.abdominal_bottoming_onset_m,
+            )
+        # mid-sternum: linear interpolation between the two sternum nodes around its height
+        z = geom.x0_m[geom.sternum, 2]
+        below = int(np.searchsorted(-z, -geom.mid_sternum_z_m))
+        upper, lower = geom.sternum[below - 1], geom.sternum[below]
+        w = (z[below - 1] - geom.mid_sternum_z_m) / (z[below - 1] - z[below])
+        self._mid_sternum = (upper, lower, w)
+        if geom.fixed[[upper, lower]].any():  # _record_states reads them from the free DOFs
+            raise ValueError("the chest-deflection point must lie between free sternum nodes")
+        self.reset()
+
+    @classmethod
+    def from_config(cls, cfg: str | dict | None = None, overrides: dict | None = None) -> RibCage:
+        """Build from config/ribcage.yaml (or a path / dict), with free-parameter overrides."""
+        return cls(build_params(read_config(cfg), overrides))
+
+    # --- state --------------------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Undeformed, at rest, peaks cleared, status ok."""
+        n_free = self.network.n_free
+        self._set_state(np.zeros(n_free), np.zeros(n_free))
+        self.t_s = 0.0
+        self.status = "ok"
+        self._peak_site = np.zeros(self.strain_operator.n_sites)
+        self._peak_deflection_m = 0.0
+        self._peak_resultant_m = 0.0
+        self.last_load: LoadResult = no_load(self.geometry.n_nodes)
+
+    def _set_state(self, u: np.ndarray, v: np.ndarray) -> None:
+        """Free-DOF displacement and velocity, mirrored into full (n, 3) node arrays."""
+        self._u, self._v = u, v
+        n = self.geometry.n_nodes
+        if not hasattr(self, "_disp"):
+            self._disp, self._vel = np.zeros((n, 3)), np.zeros((n, 3))
+        # through flat views and the free-DOF index: a third of the cost of (n, 3) row indexing
+        free_dof = self.network.free_dof
+        self._disp.reshape(-1)[free_dof] = u
+        self._vel.reshape(-1)[free_dof] = v
+        self._pos = self.geometry.x0_m + self._disp
+
+    @property
+    def displacement_m(self) -> np.ndarray:
+        """(n, 3) node displacements relative to the spine frame."""
+        return self._disp.copy()
+
+    @property
+    def positions_m(self) -> np.ndarray:
+        """(n, 3) node positions in the thorax frame (draw with `geometry.edges()`)."""
+        return self._pos.copy()
+
+    @property
+    def velocities_mps(self) -> np.ndarray:
+        return self._vel.copy()
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    # --- loads --------------------------------------------------------------------------------------
+
+    def evaluate_loads(self, loads) -> LoadResult:
+        """Sum of load descriptions at the current state.
+
+        Accepts None, a LoadResult, an (n, 3) array of node forces, an object with
+        `.apply(geom, positions, velocities)`, a callable with that signature, or an iterable of
+        these.
+        """
+        geom, x, v = self.geometry, self._pos.view(), self._vel.view()
+        x.flags.writeable = v.flags.writeable = False  # loads read the state, never change it
+        total = no_load(geom.n_nodes)
+        for item in _as_list(loads):
+            if isinstance(item, LoadResult):
+                part = item
+            elif isinstance(item, np.ndarray):
+                part = _array_load(item, x)
+            elif hasattr(item, "apply"):
+                part = item.apply(geom, x, v)
+            elif callable(item):
+                part = item(geom, x, v)
+                part = _array_load(part, x) if isinstance(part, np.ndarray) else part
+            else:
+                raise TypeError(f"not a rib cage load: {item!r}")
+            total = total + part
+        return total
+
+    # --- dynamics -----------------------------------------------------------------------------------
+
+    def step(
+        self,
+        dt_s: float,
+        loads=None,
+        frame_acceleration_mps2: np.ndarray | None = None,
+        frame_angular_velocity_rps: np.ndarray | None = None,
+        frame_angular_acceleration_rps2: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Advance by dt_s under `loads`; return (force_n, moment_nm) on the rigid thorax.
+
+        The optional frame motion (thorax-frame components of the spine's linear acceleration,
+        angular velocity and angular acceleration) adds the d'Alembert, centrifugal and Coriolis
+        loads of the moving frame to the nodes. After a failure (status not "ok") the cage stays
+        frozen and the applied loads pass straight to the thorax.
+        """
+        load = self.evaluate_loads(loads)
+        self.last_load = load
+        self.t_s += dt_s
+        if not self.ok:
+            return load.force_n, load.moment_nm
+        free = self._free_nodes
+        f = load.forces_n[free]
+        if frame_acceleration_mps2 is not None or frame_angular_velocity_rps is not None:
+            f = f + self._frame_loads(
+                frame_acceleration_mps2, frame_angular_velocity_rps, frame_angular_acceleration_rps2
+            )
+        v_old = self._v
+        if not self._advance(dt_s, f.reshape(-1)):
+            return load.force_n, load.moment_nm
+        inertia = (self._mass_nodes[:, None] * (self._v - v_old).reshape(-1, 3)) / dt_s
+        self._record()
+        x_free = self._pos[free]
+        force = load.force_n - inertia.sum(axis=0)
+        moment = load.moment_nm - moment_sum(x_free, inertia)
+        return force, moment
+
+    def _advance(self, dt_s: float, f_free: np.ndarray, solver=None) -> bool:
+        """One backward-Euler step under the free-DOF forces f_free (3 n_free,), without the
+        peak recording or the reaction on the thorax (step adds those; replay_history records
+        its states in batches and needs no reaction). False, with the status set and the state
+        kept, if the step failed. `solver`: the factorised step matrix for dt_s, if at hand."""
+        net = self.network
+        if self._bottoming is not None:
+            f_free = f_free + self._bottoming_forces(self._u)
+        rhs = net.mass_kg * self._v + dt_s * (f_free - net.stiffness @ self._u)
+        v_new = (solver or net.step_solver(dt_s)).solve(rhs)
+        u_new = self._u + dt_s * v_new
+        reason = self._check(u_new, v_new)
+        if reason:
+            self.status = reason
+            return False
+        self._set_state(u_new, v_new)
+        return True
+
+    def _bottoming_forces(self, u: np.ndarray) -> np.ndarray:
+        """Free-DOF forces of the abdominal contents on costal-arch nodes pushed inward (against
+        their outward normal) deeper than the onset: stiffness x excess depth, outward. Explicit:
+        per node k ~ 1e4 N/m against ~6 g of node mass, far inside the 0.25 ms substep's stability limit."""
+        slots, normal, k, onset = self._bottoming
+        excess = -np.einsum("ij,ij->i", u[slots], normal) - onset
+        active = excess > 0.0
+        out = np.zeros_like(u)
+        if active.any():
+            out[slots[active]] = (k[active] * excess[active])[:, None] * normal[active]
+        return out
+
+    def _frame_loads(self, acc, omega, alpha) -> np.ndarray:
+        x = self._pos[self._free_nodes]
+        v = self._v.reshape(-1, 3)
+        a = np.zeros_like(x)
+        if acc is not None:
+            a = a + np.asarray(acc, float)
+        if alpha is not None:
+            a = a + np.cross(np.asarray(alpha, float), x)
+        if omega is not None:
+            w = np.asarray(omega, float)
+            a = a + np.cross(w, np.cross(w, x)) + 2.0 * np.cross(w, v)
+        return -self._mass_nodes[:, None] * a
+
+    def _check(self, u: np.ndarray, v: np.ndarray) -> str:
+        limit = self.params.max_displacement_m
+        # one cheap reduction per step: NaN or a component beyond the limit fails it
+        if np.abs(u).max(initial=0.0) < limit / np.sqrt(3.0) and np.isfinite(v.sum()):
+            return ""
+        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(v))):
+            return f"unstable: non-finite state at t = {self.t_s * 1e3:.1f} ms"
+        norms = np.linalg.norm(u.reshape(-1, 3), axis=1)
+        i = int(np.argmax(norms))
+        if norms[i] > limit:
+            return (
+                f"unstable: node displacement {norms[i] * 1e3:.0f} mm > "
+                f"{limit * 1e3:.0f} mm at t = {self.t_s * 1e3:.1f} ms "
+                f"({self.node_label(self._free_nodes[i])})"
+            )
+        return ""
+
+    def node_label(self, node: int) -> str:
+        """Where a node sits: 'outboard rib 11', 'inboard rib 3' or 'sternum'."""
+        geom = self.geometry
+        if geom.level[node] == 0:
+            return "sternum"
+        side = "outboard" if geom.side[node] > 0 else "inboard"
+        return f"{side} rib {int(geom.level[node])}"
+
+    def _record(self) -> None:
+        np.maximum(self._peak_site, self.strain_operator.site_strain(self._u), out=self._peak_site)
+        dx, dres = self._mid_sternum_displacement()
+        self._peak_deflection_m = max(self._peak_deflection_m, -dx)
+        self._peak_resultant_m = max(self._peak_resultant_m, dres)
+
+    def _record_states(self, u_rows: np.ndarray) -> None:
+        """_record for a batch of past states (rows of free-DOF displacements, any order).
+
+        The peaks are maxima, so recording a run's states in blocks gives the same peaks as
+        recording each step, with one sparse product per block instead of one per step.
+        """
+        if not len(u_rows):
+            return
+        np.maximum(
+            self._peak_site, self.strain_operator.site_strain_max(u_rows), out=self._peak_site
+        )
+        upper, lower, w = self._mid_sternum
+        slot = self._free_slot
+        vec = (1.0 - w) * u_rows[:, slot[upper]] + w * u_rows[:, slot[lower]]
+        self._peak_deflection_m = max(self._peak_deflection_m, float((-vec[:, 0]).max()))
+        # |vec| row by row as np.linalg.norm rounds it (a dot product each)
+        resultant = np.sqrt(np.matmul(vec[:, None, :], vec[:, :, None]))
+        self._peak_resultant_m = max(self._peak_resultant_m, float(resultant.max()))
+
+    # --- static -------------------------------------------------------------------------------------
+
+    def solve_static(self, loads, max_iterations: int = 60, tol_m: float = 1e-7) -> StaticResult:
+        """Static equilibrium K u = f(u) under `loads` (Newton steps with the loads' diagonal
+        contact stiffness). Leaves the cage at rest in that state and records its peaks."""
+        net = self.network
+        free = self._free_nodes
+        self._set_state(self._u, np.zeros(net.n_free))
+        converged, it = False, 0
+        relax, last_norm = 1.0, np.inf
+        for it in range(1, max_iterations + 1):
+            load = self.evaluate_loads(loads)
+            residual = load.forces_n[free].reshape(-1) - net.stiffness @ self._u
+            norm = float(np.linalg.norm(residual))
+            if norm > last_norm:  # contact set flipping back and forth: take shorter steps
+                relax = max(0.5 * relax, 0.05)
+            last_norm = norm
+            stiff = load.stiffness_n_per_m
+            solver = net.static_solver(None if stiff is None else stiff[free].reshape(-1))
+            du = relax * solver.solve(residual)
+            self._set_state(self._u + du, self._v)
+            if np.max(np.abs(du)) < tol_m:
+                converged = True
+                break
+        self.last_load = self.evaluate_loads(loads)
+        if self._check(self._u, self._v):
+            self.status = self._check(self._u, self._v)
+        else:
+            self._record()
+        return StaticResult(
+            converged=converged,
+            iterations=it,
+            rib_strain=self.rib_strains(),
+            chest_deflection_mm=-self._mid_sternum_displacement()[0] * 1e3,
+            load=self.last_load,
+        )
+
+    # --- outputs ------------------------------------------------------------------------------------
+
+    def _mid_sternum_displacement(self) -> tuple[float, float]:
+        upper, lower, w = self._mid_sternum
+        vec = (1.0 - w) * self._disp[upper] + w * self._disp[lower]
+        return float(vec[0]), float(np.linalg.norm(vec))
+
+    def rib_strains(self) -> np.ndarray:
+        """Current strain per rib (24,), order in_1..in_12, out_1..out_12 (m/m)."""
+        return self.strain_operator.rib_strain(self._u)
+
+    def peak_rib_strain_array(self) -> np.ndarray:
+        """Peak strain per rib over the event (24,), same order."""
+        return np.maximum.reduceat(self._peak_site, self.strain_operator.rib_start)
+
+    def peak_rib_strains(self) -> dict[str, float]:
+        """Peaks for the peaks.parquet contract: rib_strain_in_1 .. rib_strain_out_12 (m/m)."""
+        return dict(zip(RIB_NAMES, (float(e) for e in self.peak_rib_strain_array())))
+
+    def peak_site_strain(self) -> np.ndarray:
+        """Peak strain at every strain site (see strain_operator.site_rib / site_arc_fraction)."""
+        return self._peak_site.copy()
+
+    def chest_deflection_mm(self, peak: bool = True) -> float:
+        """Mid-sternal compression along x relative to the spine (positive = inwards)."""
+        if peak:
+            return self._peak_deflection_m * 1e3
+        return -self._mid_sternum_displacement()[0] * 1e3
+
+    def chest_deflection_resultant_mm(self, peak: bool = True) -> float:
+        if peak:
+            return self._peak_resultant_m * 1e3
+        return self._mid_sternum_displacement()[1] * 1e3
+
+    @property
+    def mid_sternum_m(self) -> np.ndarray:
+        """Current position of the chest-deflection point."""
+        upper, lower, w = self._mid_sternum
+        return (1.0 - w) * self._pos[upper] + w * self._pos[lower]
+
+
+def _as_list(loads) -> list:
+    if loads is None:
+        return []
+    if isinstance(loads, (LoadResult, np.ndarray)) or hasattr(loads, "apply") or callable(loads):
+        return [loads]
+    if isinstance(loads, Iterable):
+        return list(loads)
+    raise TypeError(f"not a rib cage load: {loads!r}")
+
+
+def _array_load(forces: np.ndarray, positions: np.ndarray) -> LoadResult:
+    forces = np.asarray(forces, float)
+    if forces.shape != positions.shape:
+        raise ValueError(f"node forces need shape {positions.shape}, got {forces.shape}")
+    return LoadResult(
+        forces_n=forces,
+        force_n=forces.sum(axis=0),
+        moment_nm=moment_sum(positions, forces),
+        in_contact=bool(np.any(forces)),
+    )

@@ -1,0 +1,59 @@
+"""Rib-fracture risk from peak rib strains (Iraeus 2015; Forman et al. 2012 framework).
+
+Chain: peak first principal strain per rib -> per-rib fracture probability from a two-parameter
+Weibull failure-strain distribution scaled to the occupant's age (`failure_strain`) -> exact
+Poisson-binomial distribution of the number of fractured ribs over the 24 ribs -> AIS2+, AIS3+
+and expected NFR (`injury`). The public names are re-exported: `from stochbuck import risk`.
+"""
+
+from .failure_strain import (
+    FORMAN_AGE25_POINTS,
+    METHODS,
+    PCT_TO_STRAIN,
+    PLOTTING_POSITIONS,
+    REFERENCE_AGE_YEARS,
+    ULTIMATE_STRAIN_LOSS_PER_YEAR,
+    FailureStrainPoints,
+    WeibullFit,
+    age_factor,
+    fit_weibull,
+    median_rank,
+    read_weibull_fit,
+    weibull_plot_positions,
+    write_weibull_fit,
+)
+from .injury import (
+    N_RIB_LEVELS,
+    RIB_SIDES,
+    mean_rib_probabilities,
+    nfr_risk,
+    poisson_binomial_pmf,
+    rib_columns,
+    rib_fracture_probability,
+    risk_table,
+)
+
+__all__ = [
+    "FORMAN_AGE25_POINTS",
+    "METHODS",
+    "N_RIB_LEVELS",
+    "PCT_TO_STRAIN",
+    "PLOTTING_POSITIONS",
+    "REFERENCE_AGE_YEARS",
+    "RIB_SIDES",
+    "ULTIMATE_STRAIN_LOSS_PER_YEAR",
+    "FailureStrainPoints",
+    "WeibullFit",
+    "age_factor",
+    "fit_weibull",
+    "mean_rib_probabilities",
+    "median_rank",
+    "nfr_risk",
+    "poisson_binomial_pmf",
+    "read_weibull_fit",
+    "rib_columns",
+    "rib_fracture_probability",
+    "risk_table",
+    "weibull_plot_positions",
+    "write_weibull_fit",
+]
