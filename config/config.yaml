@@ -29,7 +29,7 @@ risk:
   rib_figure_age_years: 70
 
 # Crash-pulse shape (phase 3). The buck rebuilds every pulse from `basis_file`. The default is
-# the SVD basis of the lumped-mass pulse library (stochbuck.crash_model), committed in resources/
+# the SVD basis of the lumped-mass pulse library (stochbuck.pulse.crash_model), committed in resources/
 # and regenerated bit for bit by the `pulse_analysis` rule into results/pulse/pulse_basis.csv;
 # point basis_file at another basis (same CSV columns) to use it.
 pulse:
