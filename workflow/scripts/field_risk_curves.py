@@ -8,7 +8,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from stochbuck import validation
-from stochbuck.validation_plots import plot_under_reporting
+from stochbuck.validation.plots import plot_under_reporting
 
 sm = snakemake
 cases = pd.read_parquet(sm.input.cases)

@@ -9,7 +9,7 @@ import pandas as pd
 import yaml
 
 from stochbuck import validation
-from stochbuck.validation_plots import plot_practical_significance
+from stochbuck.validation.plots import plot_practical_significance
 
 sm = snakemake
 risk = pd.read_parquet(sm.input.risk)

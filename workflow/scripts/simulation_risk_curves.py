@@ -8,7 +8,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from stochbuck import validation
-from stochbuck.validation_plots import plot_true_vs_winsmash
+from stochbuck.validation.plots import plot_true_vs_winsmash
 
 sm = snakemake
 risk = pd.read_parquet(sm.input.risk)
@@ -32,4 +32,11 @@ for outcome in ("ais2", "ais3"):
 curves = pd.concat(curves, ignore_index=True)
 curves.to_csv(sm.output.curves, index=False)
 pd.concat(coefficients, ignore_index=True).to_csv(sm.output.coefficients, index=False)
-print(plot_true_vs_winsmash(curves, sm.output.fig39, ages_years=ages), file=sys.stderr)
+caption = plot_true_vs_winsmash(
+    curves,
+    sm.output.fig39,
+    ages_years=ages,
+    factor=settings["winsmash_factor"],
+    sd_kmh=settings["winsmash_sd_kmh"],
+)
+print(caption, file=sys.stderr)

@@ -9,7 +9,7 @@ import pandas as pd
 import yaml
 
 from stochbuck import validation
-from stochbuck.validation_plots import plot_field_vs_simulation
+from stochbuck.validation.plots import plot_field_vs_simulation
 
 sm = snakemake
 ages = sm.params.ages_years

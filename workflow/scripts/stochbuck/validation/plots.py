@@ -19,15 +19,15 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Patch
 
-from stochbuck.validation import (
+from .common import (
     AGES_YEARS,
     CURVE_COLUMNS,
     OUTCOMES,
     SOURCE_FIELD,
     SOURCE_SIM_TRUE,
     SOURCE_SIM_WINSMASH,
-    FullRegression,
 )
+from .regression import FullRegression
 
 LEVEL_NAMES = {"ais2": "AIS2+", "ais3": "AIS3+"}
 UNDER_REPORTED_COLORS = ("C1", "C3", "C4", "C5")
@@ -150,9 +150,18 @@ def plot_under_reporting(
 
 
 def plot_true_vs_winsmash(
-    curves: pd.DataFrame, path: str | Path, ages_years: Sequence[float] = AGES_YEARS
+    curves: pd.DataFrame,
+    path: str | Path,
+    ages_years: Sequence[float] = AGES_YEARS,
+    *,
+    factor: float,
+    sd_kmh: float,
 ) -> str:
-    """Thesis Figure 39: simulated curves on the true and on the WinSMASH delta-V."""
+    """Thesis Figure 39: simulated curves on the true and on the WinSMASH delta-V.
+
+    factor and sd_kmh: the WinSMASH error model the curves were computed with (the caption
+    states them).
+    """
     _check(curves)
     fig, axes = plt.subplots(1, len(OUTCOMES), figsize=(5.4 * len(OUTCOMES), 4.2), squeeze=False)
     for i, outcome in enumerate(OUTCOMES):
@@ -167,8 +176,8 @@ def plot_true_vs_winsmash(
     _save(fig, path, "Simulated risk on true vs WinSMASH-estimated delta-V")
     return (
         "Thesis Figure 39: simulated risk curves fitted on the true delta-V and on WinSMASH "
-        "delta-V (0.81 x true + N(0, 8.6 km/h), averaged over replicates): scatter flattens "
-        "the curve, the bias moves it to lower delta-V."
+        f"delta-V ({factor:g} x true + N(0, {sd_kmh:g} km/h), averaged over replicates): "
+        "scatter flattens the curve, the bias moves it to lower delta-V."
     )
 
 

@@ -1,0 +1,149 @@
+"""Headline numbers of the validation, the flagged runs and the text of summary.md."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+
+from .common import COEF_COLUMNS, CURVE_COLUMNS, SOURCE_FIELD, SOURCE_SIM_WINSMASH, _require
+from .curves import curve_root_kmh
+from .regression import FullRegression
+
+
+def headline_table(
+    curves: pd.DataFrame, coefficients: pd.DataFrame, risk: float = 0.5
+) -> pd.DataFrame:
+    """Per source, outcome and age: delta-V at `risk`, delta-V slope and odds ratios."""
+    _require(curves, CURVE_COLUMNS, "curve table")
+    _require(coefficients, COEF_COLUMNS, "coefficient table")
+    coef = coefficients.set_index(["source", "outcome", "term"])["estimate"]
+    rows = []
+    keys = ["source", "outcome", "outcome_label", "age_years"]
+    for (source, outcome, label, age), curve in curves.groupby(keys, sort=False):
+        slope = coef.get((source, outcome, "delta_v_kmh"), np.nan)
+        age_coef = coef.get((source, outcome, "age_years"), np.nan)
+        rows.append(
+            {
+                "source": source,
+                "outcome": outcome,
+                "outcome_label": label,
+                "age_years": age,
+                "delta_v50_kmh": curve_root_kmh(curve["delta_v_kmh"], curve["p"], risk),
+                "delta_v_coef_per_kmh": slope,
+                "odds_ratio_per_10kmh": float(np.exp(10 * slope)),
+                "age_coef_per_year": age_coef,
+                "odds_ratio_per_10years": float(np.exp(10 * age_coef)),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def status_kind(status: str) -> str:
+    """A status with its numbers replaced by '#', so runs that failed the same way group together
+    ('rib cage unstable: node displacement # mm > # mm at t = # ms')."""
+    return re.sub(r"-?\d+(\.\d+)?(e[-+]?\d+)?", "#", str(status))
+
+
+def flagged_runs(risk_df: pd.DataFrame) -> pd.DataFrame:
+    """Samples whose run status is not ok, counted per kind of status (numbers stripped) with
+    their sample ids; each sample's full status stays in peaks.parquet / risk.parquet."""
+    _require(risk_df, ["sample", "status"], "risk table")
+    per_sample = risk_df.drop_duplicates("sample")
+    bad = per_sample[per_sample["status"].ne("ok")].assign(
+        status=lambda d: d["status"].map(status_kind)
+    )
+    grouped = bad.groupby("status", sort=True)["sample"]
+    counts = pd.DataFrame(
+        {
+            "n_samples": grouped.size(),
+            "samples": grouped.agg(lambda ids: " ".join(str(int(i)) for i in sorted(ids))),
+        }
+    ).reset_index()
+    return counts.sort_values("n_samples", ascending=False, kind="stable").reset_index(drop=True)
+
+
+def _markdown_table(frame: pd.DataFrame, digits: int = 3) -> str:
+    def cell(value) -> str:
+        if isinstance(value, float | np.floating):
+            return "–" if np.isnan(value) else f"{value:.{digits}g}"
+        return str(value)
+
+    lines = ["| " + " | ".join(map(str, frame.columns)) + " |"]
+    lines.append("|" + "---|" * len(frame.columns))
+    lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in frame.itertuples(False)]
+    return "\n".join(lines)
+
+
+def summary_markdown(
+    headline: pd.DataFrame,
+    regression: FullRegression | None = None,
+    flagged: pd.DataFrame | None = None,
+    field_description: str | None = None,
+    n_samples: int | None = None,
+) -> str:
+    """Text of results/validation/summary.md. field_description None = no field data given."""
+    out = ["# Population-based validation (thesis Phase 4)", "", "## Field data", ""]
+    if field_description is None:
+        out += [
+            "**No field data were given**, so there is no field reference, no under-reporting "
+            "analysis and no field-vs-simulation comparison; only the simulation side below.",
+            "To supply them, set `field_data.nass_dir` in `config/config.yaml` to a folder "
+            'holding the NASS/CDS files (README, section "Field data") and rerun '
+            "`snakemake -c2 validate`.",
+        ]
+    else:
+        out.append(field_description)
+    out += ["", "## Headline numbers", ""]
+    if n_samples is not None:
+        out.append(f"Simulation: {n_samples} samples (ok runs at the configured ages).")
+    if headline.empty:
+        out.append("No risk curves were computed.")
+    else:
+        out += [
+            "delta_v50_kmh: delta-V at 50 % risk (NaN when the curve does not reach it on the "
+            "grid); simulation rows on WinSMASH delta-V average the replicate curves and "
+            "coefficients.",
+            "",
+            _markdown_table(headline),
+        ]
+        ratio = _age_effect_ratio(headline)
+        if ratio is not None:
+            out += ["", ratio]
+    out += ["", "## Full regression ranking (thesis Table 16, Figure 40)", ""]
+    if regression is None:
+        out.append("Not computed.")
+    else:
+        out.append(
+            f"{regression.outcome_label}, {regression.rows}, n = {regression.n_samples}; "
+            f"status: {regression.status}."
+        )
+        ranking = regression.ranking()
+        if not ranking.empty:
+            out += ["", _markdown_table(ranking)]
+    out += ["", "## Flagged runs", ""]
+    if flagged is None:
+        out.append("Not counted.")
+    elif flagged.empty:
+        out.append("No run has a non-ok status.")
+    else:
+        total = int(flagged["n_samples"].sum())
+        noun = "sample has" if total == 1 else "samples have"
+        out += [f"{total} {noun} a non-ok status:", "", _markdown_table(flagged)]
+    return "\n".join(out) + "\n"
+
+
+def _age_effect_ratio(headline: pd.DataFrame) -> str | None:
+    """Field vs simulation age coefficient, per outcome (thesis: field about 3x stronger)."""
+    lines = []
+    for outcome, rows in headline.groupby("outcome", sort=False):
+        per_source = rows.groupby("source")["age_coef_per_year"].first()
+        if SOURCE_FIELD in per_source and SOURCE_SIM_WINSMASH in per_source:
+            field_coef = per_source[SOURCE_FIELD]
+            sim_coef = per_source[SOURCE_SIM_WINSMASH]
+            if np.isfinite(field_coef) and np.isfinite(sim_coef) and sim_coef != 0:
+                lines.append(
+                    f"{outcome}: field / simulation age coefficient = {field_coef / sim_coef:.2f}"
+                )
+    return "Age effect: " + "; ".join(lines) + "." if lines else None
