@@ -34,6 +34,7 @@ rule fit_field:
         "logs/fitting/fit_field.log",
     params:
         field=config["field_data"],
+        winsmash_factor=config["validation"]["winsmash_factor"],
     script:
         "../scripts/fit_field.py"
 

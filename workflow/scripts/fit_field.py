@@ -13,7 +13,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from stochbuck import field, field_fits, field_plots
+from stochbuck import field
+from stochbuck.field import plots as field_plots
 
 sm = snakemake
 
@@ -43,13 +44,15 @@ if not tables:
 cases = pd.concat(tables, ignore_index=True)
 years = tuple(cfg["case_years"])
 selected, flow = field.select_thesis_cohort(cases, years, cfg["min_model_year"])
-# clock-coded PDOF needs a wider window to identify mu and sigma (see field_fits.fit_pdof)
+# clock-coded PDOF needs a wider window to identify mu and sigma (see field.fit_pdof)
 wide, _ = field.select_thesis_cohort(
     cases, years, cfg["min_model_year"], pdof_window_deg=field.FRONTAL_PDOF_WINDOW_DEG
 )
-fits = field_fits.fit_field_parameters(selected, pdof_cohort=wide)
+fits = field.fit_field_parameters(
+    selected, pdof_cohort=wide, winsmash_factor=sm.params.winsmash_factor
+)
 description = f"NASS/CDS {years[0]}-{years[1]} from {root}"
-field_fits.write_fitted_parameters(fits, sm.output.fitted, data_description=description)
+field.write_fitted_parameters(fits, sm.output.fitted, data_description=description)
 flow.to_csv(sm.output.flow, index=False)
 selected.to_parquet(sm.output.cases, index=False)
 with open(sm.output.fits, "w") as handle:

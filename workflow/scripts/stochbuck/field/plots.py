@@ -17,8 +17,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy import special, stats  # noqa: E402
 
-from .field import INTRUSION_THRESHOLD_MM, clock_selection_window_deg  # noqa: E402
-from .field_fits import PUBLISHED, is_intruded  # noqa: E402
+from .codes import INTRUSION_THRESHOLD_MM, clock_selection_window_deg  # noqa: E402
+from .fits import PUBLISHED, is_intruded  # noqa: E402
 
 LABELS = {"ip_intrusion": "IP intrusion", "floor_intrusion": "floor intrusion"}
 
@@ -49,7 +49,7 @@ def plot_delta_v_fit(selected: pd.DataFrame, fits: dict, path) -> str:
     pub = PUBLISHED["delta_v_kmh"]
     for fit, style, label in (
         (ws, "-", "fit to WinSMASH delta-V"),
-        (true, "--", f"bias removed (/ {true.get('winsmash_factor', 0.81)}): design"),
+        (true, "--", f"bias removed (/ {true['winsmash_factor']}): design"),
         (pub, ":", "published (Iraeus 2015)"),
     ):
         pdf = stats.lognorm.pdf(grid, fit["sdlog"], scale=np.exp(fit["meanlog"]))
@@ -68,7 +68,8 @@ def plot_delta_v_fit(selected: pd.DataFrame, fits: dict, path) -> str:
     return (
         f"Weighted delta-V distribution of {dv.size} selected NASS/CDS drivers with the "
         f"log-normal fit (meanlog {ws['meanlog']:.2f}, sdlog {ws['sdlog']:.2f}), its "
-        f"bias-removed version used by the design and the published fit (3.30, 0.40)."
+        f"bias-removed version (/ {true['winsmash_factor']}) used by the design and the published "
+        "fit (3.30, 0.40)."
     )
 
 
@@ -78,21 +79,9 @@ def _truncnorm_pdf(x, mu, sigma, lower, upper):
     return np.where((x >= lower) & (x <= upper), pdf, np.nan)
 
 
-def plot_pdof_fit(cohort: pd.DataFrame, fits: dict, path) -> str:
-    """Thesis Figure 22: weighted PDOF (clock intervals as bars) and the truncated normal fit.
-
-    `cohort` is the one the PDOF was fitted on (see `field_fits.fit_field_parameters`).
-    """
-    fit, pub = fits["pdof_deg"], PUBLISHED["pdof_deg"]
-    lo = cohort["pdof_lo_deg"].to_numpy(dtype=float)
-    hi = cohort["pdof_hi_deg"].to_numpy(dtype=float)
-    w = cohort["weight"].to_numpy(dtype=float)
-    w = w / w.sum()
+def _pdof_data(ax, lo, hi, w, fit_window) -> None:
+    """Weighted PDOF data: clock intervals as bars of share / width, exact values as a histogram."""
     exact = lo == hi
-    window = (fit["truncation"]["lower"], fit["truncation"]["upper"])
-    fit_window = tuple(fit.get("fit_window_deg", window))
-    seen = clock_selection_window_deg(fit_window) if (~exact).any() else fit_window
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
     if (~exact).any():
         intervals = pd.DataFrame({"lo": lo[~exact], "hi": hi[~exact], "w": w[~exact]})
         for i, ((a, b), share) in enumerate(intervals.groupby(["lo", "hi"])["w"].sum().items()):
@@ -113,6 +102,24 @@ def plot_pdof_fit(cohort: pd.DataFrame, fits: dict, path) -> str:
             alpha=0.6,
             label="NASS/CDS exact PDOF (weighted)",
         )
+
+
+def plot_pdof_fit(cohort: pd.DataFrame, fits: dict, path) -> str:
+    """Thesis Figure 22: weighted PDOF (clock intervals as bars) and the truncated normal fit.
+
+    `cohort` is the one the PDOF was fitted on (see `field.fit_field_parameters`).
+    """
+    fit, pub = fits["pdof_deg"], PUBLISHED["pdof_deg"]
+    lo = cohort["pdof_lo_deg"].to_numpy(dtype=float)
+    hi = cohort["pdof_hi_deg"].to_numpy(dtype=float)
+    w = cohort["weight"].to_numpy(dtype=float)
+    w = w / w.sum()
+    exact = lo == hi
+    window = (fit["truncation"]["lower"], fit["truncation"]["upper"])
+    fit_window = tuple(fit.get("fit_window_deg", window))
+    seen = clock_selection_window_deg(fit_window) if (~exact).any() else fit_window
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    _pdof_data(ax, lo, hi, w, fit_window)
     grid = np.linspace(seen[0], seen[1], 400)
     ax.plot(
         grid,
@@ -145,6 +152,78 @@ def plot_pdof_fit(cohort: pd.DataFrame, fits: dict, path) -> str:
     )
 
 
+def _intruded_share_panel(ax, dv, w, intruded, fit, pub, label: str, figure: int) -> float:
+    """Step 1: weighted share intruded per 10 km/h of delta-V and the logistic fits; returns the
+    upper end of the delta-V bins."""
+    edges = np.arange(0.0, np.quantile(dv, 0.99) + 10.0, 10.0)
+    centres, shares = [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        inside = (dv >= a) & (dv < b)
+        if inside.sum() >= 5:
+            centres.append(0.5 * (a + b))
+            shares.append(np.average(intruded[inside], weights=w[inside]))
+    ax.plot(centres, shares, "o", color="0.3", label="NASS/CDS, weighted share per 10 km/h")
+    grid = np.linspace(0.0, edges[-1], 300)
+    ax.plot(
+        grid,
+        special.expit(fit["logit_intercept"] + fit["logit_slope"] * grid),
+        label=f"fit: logit p = {fit['logit_intercept']:.2f} + {fit['logit_slope']:.3f} dV",
+    )
+    ax.plot(
+        grid,
+        special.expit(pub["logit_intercept"] + pub["logit_slope"] * grid),
+        ":",
+        label=f"published: {pub['logit_intercept']} + {pub['logit_slope']} dV",
+    )
+    ax.set_xlabel("WinSMASH delta-V (km/h)")
+    ax.set_ylabel("probability of intrusion >= 30 mm (-)")
+    ax.set_title(f"Figure {figure}a: {label}, step 1 (intruded?)")
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    return float(edges[-1])
+
+
+def _magnitude_panel(ax, lo, hi, w, fit, pub, label: str, figure: int) -> None:
+    """Step 2: the weighted magnitude classes of the intruded cases and the exponential fits."""
+    classes = pd.DataFrame({"lo": lo, "hi": hi, "w": w / w.sum()})
+    top = float(np.nanmax(np.where(np.isfinite(classes["hi"]), classes["hi"], classes["lo"])))
+    top = max(top, 200.0) * 1.1
+    first = True
+    for (a, b), share in classes.groupby(["lo", "hi"])["w"].sum().items():
+        b_plot = b if np.isfinite(b) else top
+        ax.bar(
+            (a + b_plot) / 2,
+            share / (b_plot - a),
+            width=b_plot - a,
+            color="0.8",
+            edgecolor="0.5",
+            hatch="" if np.isfinite(b) else "//",
+            label="NASS/CDS class (weighted share / width; hatched: open class)" if first else None,
+        )
+        first = False
+    grid = np.linspace(fit["threshold_mm"], top, 300)
+    rate = fit["rate_per_mm"]
+    ax.plot(
+        grid,
+        rate * np.exp(-rate * (grid - fit["threshold_mm"])),
+        label=f"fit: {fit['threshold_mm']:g} mm + exponential, rate {rate:.4f} /mm",
+    )
+    grid0 = np.linspace(0.0, top, 300)
+    ax.plot(
+        grid0,
+        pub["rate_per_mm"] * np.exp(-pub["rate_per_mm"] * grid0),
+        ":",
+        label=f"published: exponential, rate {pub['rate_per_mm']} /mm",
+    )
+    ax.set_xlim(0.0, top)
+    ax.set_ylim(0.0, 1.5 * max(rate, float((classes["w"] / 50.0).max())))
+    ax.set_xlabel(f"{label} if intruded (mm)")
+    ax.set_ylabel("weighted density (1/mm)")
+    ax.set_title(f"Figure {figure}b: {label}, step 2 (magnitude)")
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+
+
 def plot_intrusion_fit(
     selected: pd.DataFrame, fits: dict, path, name: str = "ip_intrusion", figure: int = 23
 ) -> str:
@@ -163,80 +242,18 @@ def plot_intrusion_fit(
     stand_in = prefix != name
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.4))
-    edges = np.arange(0.0, np.quantile(dv, 0.99) + 10.0, 10.0)
-    centres, shares, counts = [], [], []
-    for a, b in zip(edges[:-1], edges[1:]):
-        inside = (dv >= a) & (dv < b)
-        if inside.sum() >= 5:
-            centres.append(0.5 * (a + b))
-            shares.append(np.average(intruded[inside], weights=w[inside]))
-            counts.append(inside.sum())
-    ax1.plot(centres, shares, "o", color="0.3", label="NASS/CDS, weighted share per 10 km/h")
-    grid = np.linspace(0.0, edges[-1], 300)
-    ax1.plot(
-        grid,
-        special.expit(fit["logit_intercept"] + fit["logit_slope"] * grid),
-        label=f"fit: logit p = {fit['logit_intercept']:.2f} + {fit['logit_slope']:.3f} dV",
-    )
-    ax1.plot(
-        grid,
-        special.expit(pub["logit_intercept"] + pub["logit_slope"] * grid),
-        ":",
-        label=f"published: {pub['logit_intercept']} + {pub['logit_slope']} dV",
-    )
-    ax1.set_xlabel("WinSMASH delta-V (km/h)")
-    ax1.set_ylabel("probability of intrusion >= 30 mm (-)")
-    ax1.set_title(f"Figure {figure}a: {label}, step 1 (intruded?)")
-    ax1.legend(fontsize="small")
-    ax1.grid(alpha=0.3)
-
-    share_w = w[intruded] / w[intruded].sum()
-    classes = pd.DataFrame({"lo": lo[intruded], "hi": hi[intruded], "w": share_w})
-    top = float(np.nanmax(np.where(np.isfinite(classes["hi"]), classes["hi"], classes["lo"])))
-    top = max(top, 200.0) * 1.1
-    first = True
-    for (a, b), share in classes.groupby(["lo", "hi"])["w"].sum().items():
-        b_plot = b if np.isfinite(b) else top
-        ax2.bar(
-            (a + b_plot) / 2,
-            share / (b_plot - a),
-            width=b_plot - a,
-            color="0.8",
-            edgecolor="0.5",
-            hatch="" if np.isfinite(b) else "//",
-            label="NASS/CDS class (weighted share / width; hatched: open class)" if first else None,
-        )
-        first = False
-    grid = np.linspace(fit["threshold_mm"], top, 300)
-    rate = fit["rate_per_mm"]
-    ax2.plot(
-        grid,
-        rate * np.exp(-rate * (grid - fit["threshold_mm"])),
-        label=f"fit: {fit['threshold_mm']:g} mm + exponential, rate {rate:.4f} /mm",
-    )
-    grid0 = np.linspace(0.0, top, 300)
-    ax2.plot(
-        grid0,
-        pub["rate_per_mm"] * np.exp(-pub["rate_per_mm"] * grid0),
-        ":",
-        label=f"published: exponential, rate {pub['rate_per_mm']} /mm",
-    )
-    ax2.set_xlim(0.0, top)
-    ax2.set_ylim(0.0, 1.5 * max(rate, float((classes["w"] / 50.0).max())))
-    ax2.set_xlabel(f"{label} if intruded (mm)")
-    ax2.set_ylabel("weighted density (1/mm)")
-    ax2.set_title(f"Figure {figure}b: {label}, step 2 (magnitude)")
-    ax2.legend(fontsize="small")
-    ax2.grid(alpha=0.3)
+    _intruded_share_panel(ax1, dv, w, intruded, fit, pub, label, figure)
+    _magnitude_panel(ax2, lo[intruded], hi[intruded], w[intruded], fit, pub, label, figure)
     if stand_in:
         fig.suptitle("stand-in data: largest intrusion of any component at the driver position")
     _save(fig, path)
     data = " (stand-in: largest intrusion of any component)" if stand_in else ""
     return (
-        f"{label[0].upper() + label[1:]}{data} of {lo.size} selected drivers: weighted share intruded "
-        f"vs delta-V with the logistic fit ({fit['logit_intercept']:.2f} + "
+        f"{label[0].upper() + label[1:]}{data} of {lo.size} selected drivers: weighted share "
+        f"intruded vs delta-V with the logistic fit ({fit['logit_intercept']:.2f} + "
         f"{fit['logit_slope']:.3f} dV), and the magnitude classes with the exponential fit "
-        f"(rate {rate:.4f} /mm above {INTRUSION_THRESHOLD_MM:g} mm); published curves dotted."
+        f"(rate {fit['rate_per_mm']:.4f} /mm above {INTRUSION_THRESHOLD_MM:g} mm); published "
+        "curves dotted."
     )
 
 
@@ -259,5 +276,5 @@ def plot_pdof_vs_pulse_angle(table: pd.DataFrame, fit: dict, path) -> str:
     _save(fig, path)
     return (
         f"NASS PDOF against the EDR pulse angle for {angle.size} cases; least-squares slope "
-        f"through the origin {fit['slope']:.2f} (published 0.65)."
+        f"through the origin {fit['slope']:.2f} (published {slope_pub})."
     )

@@ -1,13 +1,14 @@
-"""Weighted fits of the Phase 3 boundary conditions to NASS/CDS (thesis Table 10, Table 6).
+"""Weighted fits of the Phase 3 boundary conditions to NASS/CDS (thesis Table 10).
 
 Every fit is a weighted maximum-likelihood estimate: observation i adds w_i * log L_i with
 w_i its RATWGT case weight, so an integer weight acts exactly like replicating the row.
 Weights are rescaled to mean 1 first (this does not move the estimate).
 
 - delta-V: log-normal (closed form); the WinSMASH bias (Funk et al. 2008: NASS delta-V about
-  19 % below EDR, i.e. WinSMASH = 0.81 * true) is removed by dividing by 0.81. The simulation
-  design samples true crashes (Phase 4 adds the WinSMASH error back), so it uses the
-  bias-removed fit; the scatter (SD 8.6 km/h) is not removed, which keeps sdlog conservative.
+  19 % below EDR, i.e. WinSMASH = factor * true with the config's `validation.winsmash_factor`,
+  0.81) is removed by dividing by the factor. The simulation design samples true crashes (Phase
+  4 adds the WinSMASH error back), so it uses the bias-removed fit; the scatter
+  (`validation.winsmash_sd_kmh`, 8.6 km/h) is not removed, which keeps sdlog conservative.
 - PDOF: normal truncated to the window the cohort was selected on, with interval-censored
   likelihood for clock-coded cases and the exact-value likelihood for exact ones; the design
   then truncates it to [-45, 0]. The near-side window alone does not do: two clock bins
@@ -21,22 +22,13 @@ Weights are rescaled to mean 1 first (this does not move the estimate).
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import statsmodels.api as sm
-import yaml
 from scipy import optimize, special, stats
 
-from .field import (
-    FRONTAL_PDOF_WINDOW_DEG,
-    INTRUSION_THRESHOLD_MM,
-    NEAR_SIDE_PDOF_DEG,
-    clock_selection_window_deg,
-)
+from .codes import INTRUSION_THRESHOLD_MM, NEAR_SIDE_PDOF_DEG, clock_selection_window_deg
 
-WINSMASH_FACTOR = 0.81  # Funk et al. 2008: WinSMASH delta-V about 19 % below EDR
 AGE_QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 PUBLISHED = {
     "delta_v_kmh": {"meanlog": 3.30, "sdlog": 0.40},
@@ -109,8 +101,9 @@ def fit_lognormal(x, weights=None) -> dict:
     }
 
 
-def remove_winsmash_bias(delta_v_kmh, factor: float = WINSMASH_FACTOR) -> np.ndarray:
-    """Expected true delta-V from WinSMASH delta-V (WinSMASH = factor * true)."""
+def remove_winsmash_bias(delta_v_kmh, factor: float) -> np.ndarray:
+    """Expected true delta-V from WinSMASH delta-V (WinSMASH = factor * true; factor is the
+    config's `validation.winsmash_factor`)."""
     return np.asarray(delta_v_kmh, dtype=float) / factor
 
 
@@ -127,6 +120,22 @@ def _log_prob_between(a, b):
     log_lo = special.log_ndtr(lo)
     with np.errstate(divide="ignore"):
         return log_hi + np.log1p(-np.exp(np.minimum(log_lo - log_hi, 0.0)))
+
+
+def _truncated_normal_nll(lo, clo, chi, a, b, exact, w):
+    """Mean weighted negative log-likelihood of (mu, log sigma): exact rows at lo, censored rows
+    in [clo, chi], each truncated to its window [a, b]."""
+
+    def nll(theta):
+        mu, sigma = theta[0], np.exp(theta[1])
+        log_norm = _log_prob_between((a - mu) / sigma, (b - mu) / sigma)
+        z = (lo - mu) / sigma
+        log_exact = -0.5 * z**2 - 0.5 * np.log(2 * np.pi) - np.log(sigma)
+        log_interval = _log_prob_between((clo - mu) / sigma, (chi - mu) / sigma)
+        ll = np.where(exact, log_exact, log_interval) - log_norm
+        return -np.sum(w * ll) / w.sum()
+
+    return nll
 
 
 def fit_truncated_normal(lo, hi, weights=None, lower=-np.inf, upper=np.inf) -> dict:
@@ -153,16 +162,7 @@ def fit_truncated_normal(lo, hi, weights=None, lower=-np.inf, upper=np.inf) -> d
             "both mu and sigma (for clock data fit a wider window, e.g. clock 10 to 2)"
         )
     mid = np.where(exact, lo, 0.5 * (np.where(np.isfinite(clo), clo, chi) + chi))
-
-    def nll(theta):
-        mu, sigma = theta[0], np.exp(theta[1])
-        log_norm = _log_prob_between((a - mu) / sigma, (b - mu) / sigma)
-        z = (lo - mu) / sigma
-        log_exact = -0.5 * z**2 - 0.5 * np.log(2 * np.pi) - np.log(sigma)
-        log_interval = _log_prob_between((clo - mu) / sigma, (chi - mu) / sigma)
-        ll = np.where(exact, log_exact, log_interval) - log_norm
-        return -np.sum(w * ll) / w.sum()
-
+    nll = _truncated_normal_nll(lo, clo, chi, a, b, exact, w)
     mu0 = float(np.average(mid, weights=w))
     sd0 = float(np.sqrt(np.average((mid - mu0) ** 2, weights=w))) or 1.0
     res = optimize.minimize(
@@ -396,192 +396,4 @@ def fit_age(age_years, weights=None, min_age_years: float = 14.0, completed_year
         },
         "n": int(age.size),
         "weighted_n": _raw_weight_sum(weights, age.size),
-    }
-
-
-# ---- everything for a selected cohort ------------------------------------------------------------
-
-
-def _intrusion_source(selected: pd.DataFrame, name: str) -> tuple[str, str]:
-    """Column prefix used for `name`; the 2000-2014 extract only has any_intrusion."""
-    if selected[f"{name}_lo_mm"].notna().any():
-        return name, f"{name} (NASS VI component)"
-    if selected["any_intrusion_lo_mm"].notna().any():
-        return "any_intrusion", (
-            "largest intrusion of any component at the driver position (intrus_p), used as "
-            f"a stand-in: the data have no separate {name.replace('_', ' ')}"
-        )
-    raise ValueError(f"selected cohort: no {name}_lo_mm nor any_intrusion_lo_mm values")
-
-
-def fit_field_parameters(
-    selected: pd.DataFrame,
-    pdof_cohort: pd.DataFrame | None = None,
-    pdof_window_deg=FRONTAL_PDOF_WINDOW_DEG,
-    winsmash_factor: float = WINSMASH_FACTOR,
-) -> dict:
-    """All Phase 3 fits of a cohort from `field.select_thesis_cohort`.
-
-    Keys ending in `_winsmash` use NASS (WinSMASH) delta-V, comparable with the thesis' Table
-    10; the others use the bias-removed (true) delta-V that the simulation design samples.
-    PDOF is fitted on `pdof_cohort` (the same selection with `pdof_window_deg` as its PDOF
-    window; needed for clock-coded data) or, without it, on `selected` itself.
-    """
-    w = selected["weight"].to_numpy(dtype=float)
-    dv_ws = selected["delta_v_kmh"].to_numpy(dtype=float)
-    dv_true = remove_winsmash_bias(dv_ws, winsmash_factor)
-    psu = selected["psu"].to_numpy()
-    fits = {
-        "delta_v_winsmash_kmh": fit_lognormal(dv_ws, w),
-        "delta_v_kmh": fit_lognormal(dv_true, w),
-        "pdof_deg": (
-            fit_pdof(selected)
-            if pdof_cohort is None
-            else fit_pdof(pdof_cohort, window_deg=pdof_window_deg)
-        ),
-        "age_years": fit_age(selected["age_years"].to_numpy(dtype=float), w),
-    }
-    fits["delta_v_kmh"]["winsmash_factor"] = winsmash_factor
-    for name in ("ip_intrusion", "floor_intrusion"):
-        prefix, described = _intrusion_source(selected, name)
-        lo = selected[f"{prefix}_lo_mm"].to_numpy(dtype=float)
-        hi = selected[f"{prefix}_hi_mm"].to_numpy(dtype=float)
-        ok = np.isfinite(lo)
-        for key, dv in ((f"{name}_winsmash", dv_ws), (f"{name}_mm", dv_true)):
-            fit = fit_hurdle_exponential(dv[ok], lo[ok], hi[ok], w[ok], groups=psu[ok])
-            fit["data"] = described
-            fit["column_prefix"] = prefix
-            fits[key] = fit
-    return fits
-
-
-def _g(value: float) -> float:
-    return float(f"{value:.6g}")
-
-
-def write_fitted_parameters(fits: dict, path: str | Path, data_description: str = "") -> None:
-    """fitted_parameters.yaml in the format of config/parameters.yaml (delta-V, PDOF, IP, floor).
-
-    Uses the bias-removed delta-V entries (the simulation samples true delta-V).
-    """
-    data = f" to {data_description}" if data_description else ""
-    dv, pdof = fits["delta_v_kmh"], fits["pdof_deg"]
-    entries = {
-        "delta_v_kmh": {
-            "family": "lognormal",
-            "meanlog": _g(dv["meanlog"]),
-            "sdlog": _g(dv["sdlog"]),
-            "unit": "km/h",
-            "source": "fitted",
-            "reference": (
-                f"weighted (RATWGT) log-normal MLE{data}, n = {dv['n']}; NASS (WinSMASH) "
-                f"delta-V divided by {dv.get('winsmash_factor', WINSMASH_FACTOR)} to remove "
-                "its bias (Funk et al. 2008)"
-            ),
-        },
-        "pdof_deg": {
-            "family": "normal",
-            "mu": _g(pdof["mu"]),
-            "sigma": _g(pdof["sigma"]),
-            "truncation": dict(pdof["truncation"]),
-            "unit": "deg",
-            "source": "fitted",
-            "reference": (
-                f"weighted (RATWGT) MLE of a normal truncated to PDOF "
-                f"{pdof['fit_window_deg'][0]:g}..{pdof['fit_window_deg'][1]:g} deg{data}, "
-                f"n = {pdof['n']} ({pdof['n_interval']} interval-censored clock directions)"
-            ),
-        },
-    }
-    for name in ("ip_intrusion_mm", "floor_intrusion_mm"):
-        fit = fits[name]
-        entries[name] = {
-            "family": "hurdle_exponential",
-            "covariate": "delta_v_kmh",
-            "logit_intercept": _g(fit["logit_intercept"]),
-            "logit_slope": _g(fit["logit_slope"]),
-            "rate_per_mm": _g(fit["rate_per_mm"]),
-            "unit": "mm",
-            "source": "fitted",
-            "reference": (
-                f"weighted (RATWGT) logistic GLM and interval-censored exponential{data}, "
-                f"n = {fit['n']} ({fit['n_intruded']} intruded); covariate: bias-removed "
-                f"delta-V; the rate is that of the magnitude above the "
-                f"{fit['threshold_mm']:g} mm NASS coding threshold; data: {fit['data']}"
-            ),
-        }
-    header = (
-        "# Phase 3 boundary conditions fitted to NASS/CDS by stochbuck.field_fits.\n"
-        "# Same format as config/parameters.yaml; replaces its `source: fitted` entries.\n"
-    )
-    text = yaml.safe_dump({"parameters": entries}, sort_keys=False, width=100)
-    Path(path).write_text(header + text)
-
-
-# ---- EDR-matched regressions (thesis Table 6 and Figure 25) --------------------------------------
-
-EDR_COLUMNS = (
-    "edr_dvx_kmh",
-    "winsmash_dvx_kmh",
-    "small_overlap",
-    "winsmash_2008",
-    "examiner_comment",
-)
-EDR_TERMS = (
-    "edr_dvx",
-    "edr_dvx_x_small_overlap",
-    "edr_dvx_x_winsmash_2008",
-    "edr_dvx_x_examiner_comment",
-)
-
-
-def _require(table: pd.DataFrame, columns, source: str) -> dict[str, np.ndarray]:
-    out = {}
-    for col in columns:
-        if col not in table.columns:
-            raise ValueError(f"{source}: column {col!r} is missing")
-        values = pd.to_numeric(table[col], errors="coerce").to_numpy(dtype=float)
-        if np.any(~np.isfinite(values)):
-            raise ValueError(f"{source}: column {col!r}: missing or non-numeric values")
-        out[col] = values
-    return out
-
-
-def fit_winsmash_vs_edr(table: pd.DataFrame, source: str = "EDR table") -> dict:
-    """Thesis Table 6: no-intercept OLS of WinSMASH dVx on EDR dVx and its interactions.
-
-    WinSMASH dVx = b1 EDRdVx + b2 EDRdVx*SO + b3 EDRdVx*Ver + b4 EDRdVx*Com, with SO small
-    overlap (0/1), Ver WinSMASH 2008+ (0/1), Com examiner comment (-1/0/+1).
-    """
-    c = _require(table, EDR_COLUMNS, source)
-    for col, allowed in (
-        ("small_overlap", (0, 1)),
-        ("winsmash_2008", (0, 1)),
-        ("examiner_comment", (-1, 0, 1)),
-    ):
-        if not np.isin(c[col], allowed).all():
-            raise ValueError(f"{source}: column {col!r}: values must be in {allowed}")
-    edr = c["edr_dvx_kmh"]
-    design = np.column_stack(
-        [edr, edr * c["small_overlap"], edr * c["winsmash_2008"], edr * c["examiner_comment"]]
-    )
-    res = sm.OLS(c["winsmash_dvx_kmh"], design).fit()
-    return {
-        "coefficients": dict(zip(EDR_TERMS, map(float, res.params))),
-        "standard_errors": dict(zip(EDR_TERMS, map(float, res.bse))),
-        "residual_sd_kmh": float(np.sqrt(res.scale)),
-        "r_squared_uncentred": float(res.rsquared),
-        "n": int(edr.size),
-    }
-
-
-def fit_pdof_vs_pulse_angle(table: pd.DataFrame, source: str = "EDR table") -> dict:
-    """Thesis Figure 25: slope of NASS PDOF on the EDR pulse angle, through the origin."""
-    c = _require(table, ("edr_pulse_angle_deg", "pdof_deg"), source)
-    res = sm.OLS(c["pdof_deg"], c["edr_pulse_angle_deg"][:, None]).fit()
-    return {
-        "slope": float(res.params[0]),
-        "slope_se": float(res.bse[0]),
-        "residual_sd_deg": float(np.sqrt(res.scale)),
-        "n": int(c["pdof_deg"].size),
     }
