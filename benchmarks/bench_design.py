@@ -17,9 +17,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
-from stochbuck.design import sample_design  # noqa: E402
 from stochbuck.config.catalogue import load_parameter_catalogue  # noqa: E402
 from stochbuck.config.settings import load_config, population_age_marginal  # noqa: E402
+from stochbuck.design import sample_design  # noqa: E402
 
 
 def median_seconds(catalogue, age, n, optimization, repeats) -> float:

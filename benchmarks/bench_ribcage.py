@@ -107,8 +107,8 @@ def buck_histories(n_samples: int, seed: int) -> tuple[list, list]:
     from stochbuck.buck import load_buck_config, run_sample
     from stochbuck.buck.run import settled_state
     from stochbuck.buck.world import new_client
-    from stochbuck.design import sample_design
     from stochbuck.config.catalogue import load_parameter_catalogue
+    from stochbuck.design import sample_design
     from stochbuck.pulse import load_pulse_basis
 
     cfg = load_buck_config(REPO / "config" / "buck.yaml")

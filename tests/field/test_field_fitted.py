@@ -14,8 +14,8 @@ from field_cases import (
 )
 
 from stochbuck import field
-from stochbuck.parameters import load_parameter_catalogue
-from stochbuck.schema_check import check_against_schema
+from stochbuck.config.catalogue import load_parameter_catalogue
+from stochbuck.config.schema import check_against_schema
 
 
 @pytest.fixture(scope="module")

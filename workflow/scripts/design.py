@@ -5,10 +5,10 @@ import sys
 sys.path.insert(0, snakemake.scriptdir)  # this workflow's own package, not an installed copy
 sys.stderr = open(snakemake.log[0], "w")
 
-from stochbuck.design import sample_design  # noqa: E402
 from stochbuck.config.catalogue import load_parameter_catalogue  # noqa: E402
-from stochbuck.design.plots import plot_design_marginals  # noqa: E402
 from stochbuck.config.settings import population_age_marginal  # noqa: E402
+from stochbuck.design import sample_design  # noqa: E402
+from stochbuck.design.plots import plot_design_marginals  # noqa: E402
 
 sm = snakemake  # noqa: F821
 catalogue = load_parameter_catalogue(sm.input.parameters, list(sm.input.fitted))
