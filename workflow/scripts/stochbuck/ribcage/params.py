@@ -140,6 +140,32 @@ def free_parameter_values(cfg: dict, overrides: dict | None = None) -> dict:
 
 def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
     free = free_parameter_values(cfg, overrides)
+    geometry = _geometry_si(cfg)
+    b = cfg["section"]["bone"]
+    bone_dims, level_dims = _bone_dims(b, free)
+    frac, moment = _regional_strength(b)
+    cartilage, sternum = _cartilage_and_sternum(cfg["section"], free)
+    soft = _soft_tissue(cfg["soft_tissue"], free)
+    return CageParams(
+        geometry=geometry,
+        bone=hollow_ellipse(*bone_dims),
+        bone_dims=bone_dims,
+        regional_fraction=frac,
+        regional_moment_nm=moment,
+        level_dims=level_dims,
+        cartilage=cartilage,
+        sternum=sternum,
+        poisson_ratio=float(b["poisson_ratio"]),
+        costovertebral_nm_per_rad=float(cfg["joints"]["costovertebral_stiffness_nm_per_rad"])
+        * free["costovertebral_stiffness_scale"],
+        max_displacement_m=float(cfg["integrator"]["max_displacement_mm"]) * MM,
+        free=free,
+        **soft,
+    )
+
+
+def _geometry_si(cfg: dict) -> dict:
+    """The geometry section in SI (the per-level arrays checked for 12 values)."""
     g = cfg["geometry"]
     st = g["sternum"]
     attach = np.asarray(st["attach_z_mm"], float)
@@ -178,17 +204,18 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
     geometry["bone_arc_length_m"] = (
         _levels(g["bone_arc_length_mm"], "bone_arc_length_mm") * MM * float(g["arc_length_scale"])
     )
+    return geometry
 
-    sec = cfg["section"]
+
+def _bone_dims(b: dict, free: dict) -> tuple[tuple, dict]:
+    """(E, height, width, wall) of the lateral bone section, and of each level that differs."""
     s = free["section_scale"]
-    b = sec["bone"]
     bone_dims = (
         b["youngs_modulus_gpa"] * GPA,
         b["height_mm"] * MM * s,
         b["width_mm"] * MM * s,
         b["cortical_thickness_mm"] * MM * free["cortical_thickness_scale"],
     )
-    bone = hollow_ellipse(*bone_dims)
     level_dims = {
         int(level): (
             bone_dims[0],
@@ -198,10 +225,19 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
         )
         for level, dims in (b.get("level_overrides") or {}).items()
     }
+    return bone_dims, level_dims
+
+
+def _regional_strength(b: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Arc fractions and the peak bending moments there (see bone_section)."""
     frac = np.asarray(b["regional_arc_fraction"], float)
     moment = np.asarray(b["regional_peak_moment_nm"], float)
     if frac.shape != moment.shape or np.any(np.diff(frac) <= 0) or np.any(moment <= 0):
         raise ValueError("ribcage config: regional_arc_fraction must rise, with positive moments")
+    return frac, moment
+
+
+def _cartilage_and_sternum(sec: dict, free: dict) -> tuple[Section, Section]:
     c = sec["cartilage"]
     cartilage = solid_ellipse(
         c["youngs_modulus_mpa"] * MPA * free["cartilage_stiffness_scale"],
@@ -212,22 +248,14 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
     sternum = solid_rectangle(
         t["youngs_modulus_gpa"] * GPA, t["width_mm"] * MM, t["thickness_mm"] * MM
     )
+    return cartilage, sternum
 
-    soft = cfg["soft_tissue"]
+
+def _soft_tissue(soft: dict, free: dict) -> dict:
+    """The CageParams fields of the soft-tissue section: membranes, supports, flesh, damping."""
     omega_ref = 2.0 * np.pi * float(soft["structural_damping_frequency_hz"])
     zeta = free["structural_damping_ratio"]
-    return CageParams(
-        geometry=geometry,
-        bone=bone,
-        bone_dims=bone_dims,
-        regional_fraction=frac,
-        regional_moment_nm=moment,
-        level_dims=level_dims,
-        cartilage=cartilage,
-        sternum=sternum,
-        poisson_ratio=float(b["poisson_ratio"]),
-        costovertebral_nm_per_rad=float(cfg["joints"]["costovertebral_stiffness_nm_per_rad"])
-        * free["costovertebral_stiffness_scale"],
+    return dict(
         intercostal_n_per_m=float(soft["intercostal_membrane_n_per_m"])
         * free["intercostal_stiffness_scale"],
         intercostal_max_gap_m=float(soft["intercostal_max_gap_mm"]) * MM,
@@ -238,8 +266,6 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
         visceral_damping_ns_per_m3=float(soft["visceral_damping_ns_per_m3"])
         * free["visceral_damping_scale"],
         structural_damping_beta_s=2.0 * zeta / omega_ref,
-        max_displacement_m=float(cfg["integrator"]["max_displacement_mm"]) * MM,
-        free=free,
         abdominal_bottoming_onset_m=float(soft.get("abdominal_bottoming_onset_mm", 0.0)) * MM,
         abdominal_bottoming_n_per_m3=float(soft.get("abdominal_bottoming_n_per_m3", 0.0)),
     )
