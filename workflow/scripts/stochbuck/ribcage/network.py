@@ -89,8 +89,52 @@ def _joint_axes(t1, t2, plane_normal):
 
 
 def build_measures(geom: CageGeometry, p: CageParams) -> Measures:
-    x = geom.x0_m
     n = geom.n_nodes
+    seg_nodes, seg_kind, seg_rib, seg_pos, sections, joints = _chain_elements(geom, p)
+    joints += _sternal_beam_joints(geom, seg_nodes)
+    seg_nodes = np.asarray(seg_nodes)
+    length, t, ea, ei_seg = _segment_properties(geom.x0_m, seg_nodes, sections)
+
+    jn = np.asarray([jt[:3] for jt in joints])
+    t1, l1, t2, l2 = _joint_segments(geom.x0_m, jn)
+    a_in, a_out = _joint_axes(t1, t2, geom.plane_normal[jn[:, 1]])
+    seg_a = np.array([jt[3] for jt in joints])
+    seg_b = np.array([jt[4] for jt in joints])
+
+    def series(axis):
+        # the two half-segments in series: 1 / (L1 / 2 EI_1 + L2 / 2 EI_2)
+        return 1.0 / (0.5 * l1 / ei_seg[axis][seg_a] + 0.5 * l2 / ei_seg[axis][seg_b])
+
+    root_nodes, r_t, r_l, r_a_in, r_a_out = _root_joints(geom)
+    all_nodes = np.vstack([jn, root_nodes])
+
+    def bend_rows(axis_j, axis_r):
+        interior = _bend_coefficients(axis_j, t1, l1, t2, l2)
+        return _rows(all_nodes, np.concatenate([interior, _root_coefficients(axis_r, r_t, r_l)]), n)
+
+    n_roots = len(root_nodes)
+    k_root = np.full(n_roots, p.costovertebral_nm_per_rad)
+    return Measures(
+        axial=_rows(seg_nodes, np.stack([-t, t], axis=1), n),
+        bend_in=bend_rows(a_in, r_a_in),
+        bend_out=bend_rows(a_out, r_a_out),
+        seg_nodes=seg_nodes,
+        seg_length_m=length,
+        seg_kind=np.asarray(seg_kind),
+        k_axial=ea / length,
+        joint_nodes=all_nodes,
+        k_in=np.concatenate([series("in"), k_root]),
+        k_out=np.concatenate([series("out"), k_root]),
+        joint_rib=np.concatenate([[jt[5] for jt in joints], np.arange(n_roots)]).astype(int),
+        joint_pos=np.concatenate([[jt[6] for jt in joints], np.zeros(n_roots)]).astype(int),
+        seg_rib=np.asarray(seg_rib),
+        seg_pos=np.asarray(seg_pos),
+    )
+
+
+def _chain_elements(geom: CageGeometry, p: CageParams):
+    """Segments of every rib chain and the sternum (nodes, kind, rib, chain position, section)
+    and the bending joints between consecutive segments."""
     seg_nodes, seg_kind, seg_rib, seg_pos = [], [], [], []
     sections = []
     joints = []  # (i, j, k, segment (i, j), segment (j, k), rib, chain position)
@@ -113,11 +157,17 @@ def build_measures(geom: CageGeometry, p: CageParams) -> Measures:
             seg_pos.append(s)
         for j in range(1, n_seg):
             joints.append((nodes[j - 1], nodes[j], nodes[j + 1], first + j - 1, first + j, rib, j))
-    # the two sternal links of a level form a stiff transverse beam through the sternum node
+    return seg_nodes, seg_kind, seg_rib, seg_pos, sections, joints
+
+
+def _sternal_beam_joints(geom: CageGeometry, seg_nodes: list) -> list:
+    """The two sternal links of a level form a stiff transverse beam through the sternum node:
+    one joint per sternal level, in the layout of _chain_elements' joints (rib and position -1)."""
     n_half = len(geom.ribs) // 2
     last_seg = {}
     for idx, (a, b) in enumerate(seg_nodes):
         last_seg[(a, b)] = idx
+    joints = []
     for inboard, outboard in zip(geom.ribs[:n_half], geom.ribs[n_half:]):
         if inboard.end == "sternum":
             seg_in = last_seg[(inboard.nodes[-2], inboard.nodes[-1])]
@@ -125,8 +175,11 @@ def build_measures(geom: CageGeometry, p: CageParams) -> Measures:
             joints.append(
                 (inboard.nodes[-2], inboard.nodes[-1], outboard.nodes[-2], seg_in, seg_out, -1, -1)
             )
-    seg_nodes = np.asarray(seg_nodes)
-    seg_kind = np.asarray(seg_kind)
+    return joints
+
+
+def _segment_properties(x: np.ndarray, seg_nodes: np.ndarray, sections: list):
+    """Length, unit tangent, EA and EI (both axes) of every segment."""
     d = x[seg_nodes[:, 1]] - x[seg_nodes[:, 0]]
     length = np.linalg.norm(d, axis=1)
     t = d / length[:, None]
@@ -136,23 +189,21 @@ def build_measures(geom: CageGeometry, p: CageParams) -> Measures:
         "in": e_mod * np.array([sec.inertia_in_m4 for sec in sections]),
         "out": e_mod * np.array([sec.inertia_out_m4 for sec in sections]),
     }
-    axial = _rows(seg_nodes, np.stack([-t, t], axis=1), n)
+    return length, t, ea, ei_seg
 
-    jn = np.asarray([jt[:3] for jt in joints])
+
+def _joint_segments(x: np.ndarray, jn: np.ndarray):
+    """Unit tangents and lengths of the segments (i, j) and (j, k) at each joint (i, j, k)."""
     d1 = x[jn[:, 1]] - x[jn[:, 0]]
     d2 = x[jn[:, 2]] - x[jn[:, 1]]
     l1, l2 = np.linalg.norm(d1, axis=1), np.linalg.norm(d2, axis=1)
-    t1, t2 = d1 / l1[:, None], d2 / l2[:, None]
-    a_in, a_out = _joint_axes(t1, t2, geom.plane_normal[jn[:, 1]])
+    return d1 / l1[:, None], l1, d2 / l2[:, None], l2
 
-    seg_a = np.array([jt[3] for jt in joints])
-    seg_b = np.array([jt[4] for jt in joints])
 
-    def series(axis):
-        # the two half-segments in series: 1 / (L1 / 2 EI_1 + L2 / 2 EI_2)
-        return 1.0 / (0.5 * l1 / ei_seg[axis][seg_a] + 0.5 * l2 / ei_seg[axis][seg_b])
-
-    # roots: a fixed ghost point behind the head continues the first segment
+def _root_joints(geom: CageGeometry):
+    """Roots: a fixed ghost point behind the head continues the first segment. Their nodes
+    (ghost -1, head, first node), the first segment's tangent and length, and bending axes."""
+    x = geom.x0_m
     heads = np.array([r.nodes[0] for r in geom.ribs])
     firsts = np.array([r.nodes[1] for r in geom.ribs])
     r_d = x[firsts] - x[heads]
@@ -160,34 +211,21 @@ def build_measures(geom: CageGeometry, p: CageParams) -> Measures:
     r_t = r_d / r_l[:, None]
     r_a_in, r_a_out = _joint_axes(r_t, r_t, geom.plane_normal[heads])
     root_nodes = np.column_stack([np.full(len(heads), -1), heads, firsts])
-    all_nodes = np.vstack([jn, root_nodes])
+    return root_nodes, r_t, r_l, r_a_in, r_a_out
 
-    def bend_rows(axis_j, axis_r):
-        # theta = (d_k - d_j).(a x t2)/L2 - (d_j - d_i).(a x t1)/L1
-        c1 = np.cross(axis_j, t1) / l1[:, None]
-        c2 = np.cross(axis_j, t2) / l2[:, None]
-        interior = np.stack([c1, -c1 - c2, c2], axis=1)
-        cr = np.cross(axis_r, r_t) / r_l[:, None]
-        root = np.stack([np.zeros_like(cr), np.zeros_like(cr), cr], axis=1)
-        return _rows(all_nodes, np.concatenate([interior, root]), n)
 
-    k_root = np.full(len(heads), p.costovertebral_nm_per_rad)
-    return Measures(
-        axial=axial,
-        bend_in=bend_rows(a_in, r_a_in),
-        bend_out=bend_rows(a_out, r_a_out),
-        seg_nodes=seg_nodes,
-        seg_length_m=length,
-        seg_kind=seg_kind,
-        k_axial=ea / length,
-        joint_nodes=all_nodes,
-        k_in=np.concatenate([series("in"), k_root]),
-        k_out=np.concatenate([series("out"), k_root]),
-        joint_rib=np.concatenate([[jt[5] for jt in joints], np.arange(len(heads))]).astype(int),
-        joint_pos=np.concatenate([[jt[6] for jt in joints], np.zeros(len(heads))]).astype(int),
-        seg_rib=np.asarray(seg_rib),
-        seg_pos=np.asarray(seg_pos),
-    )
+def _bend_coefficients(axis, t1, l1, t2, l2) -> np.ndarray:
+    """Coefficients of d_i, d_j, d_k in the rotation of an interior joint about `axis`:
+    theta = (d_k - d_j).(a x t2)/L2 - (d_j - d_i).(a x t1)/L1."""
+    c1 = np.cross(axis, t1) / l1[:, None]
+    c2 = np.cross(axis, t2) / l2[:, None]
+    return np.stack([c1, -c1 - c2, c2], axis=1)
+
+
+def _root_coefficients(axis, r_t, r_l) -> np.ndarray:
+    """The same for a root: only the first node moves (the ghost point and the head are fixed)."""
+    cr = np.cross(axis, r_t) / r_l[:, None]
+    return np.stack([np.zeros_like(cr), np.zeros_like(cr), cr], axis=1)
 
 
 @dataclass
