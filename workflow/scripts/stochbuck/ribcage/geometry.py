@@ -250,44 +250,8 @@ def build_geometry(p: CageParams) -> CageGeometry:
     # Global numbering: sternum first, then ribs in_1..in_12, out_1..out_12 (the inboard rib is
     # the outboard one mirrored, y -> -y). Each rib owns its nodes except a shared end node.
     sternum_idx = np.arange(len(sternum_x))
-    positions, kind = [sternum_x], [np.full(len(sternum_x), STERNUM)]
-    level_of, side_of = [np.zeros(len(sternum_x), int)], [np.zeros(len(sternum_x), int)]
-    owned_start: dict[tuple[str, int], int] = {}
-    n_next = len(sternum_x)
-    for side in SIDES:
-        sign = SIDE_SIGN[side]
-        for k, c in enumerate(chains):
-            own = out_nodes[k] if c["end"] == "free" else out_nodes[k][:-1]
-            owned_start[(side, c["level"])] = n_next
-            positions.append(own * np.array([1.0, sign, 1.0]))
-            n_bone_nodes = len(c["bone"])
-            kind.append(np.where(np.arange(len(own)) < n_bone_nodes, BONE, CARTILAGE))
-            level_of.append(np.full(len(own), c["level"]))
-            side_of.append(np.full(len(own), int(sign)))
-            n_next += len(own)
-
-    ribs = []
-    for side in SIDES:
-        for k, c in enumerate(chains):
-            start = owned_start[(side, c["level"])]
-            n_own = len(out_nodes[k]) - (0 if c["end"] == "free" else 1)
-            idx = list(range(start, start + n_own))
-            end_kind, ref = ends[k]
-            if end_kind == "sternum":
-                idx.append(int(sternum_idx[ref]))
-            elif end_kind == "rib":
-                upper_level, j = ref
-                idx.append(owned_start[(side, upper_level)] + j)
-            ribs.append(
-                RibChain(
-                    name=f"{side}_{c['level']}",
-                    level=c["level"],
-                    side=side,
-                    nodes=np.asarray(idx, dtype=int),
-                    n_bone_segments=len(c["bone"]) - 1,
-                    end=c["end"],
-                )
-            )
+    positions, kind, level_of, side_of, owned_start = _number_nodes(chains, out_nodes, sternum_x)
+    ribs = _rib_chains(chains, out_nodes, ends, owned_start, sternum_idx)
 
     x0 = np.vstack(positions)
     kind_a = np.concatenate(kind)
@@ -313,6 +277,56 @@ def build_geometry(p: CageParams) -> CageGeometry:
         clavicle_y_m=(g["clavicle_sternal_end_y_m"], g["clavicle_acromion_y_m"]),
         chest_depth_m=g["chest_depth_m"],
     )
+
+
+def _number_nodes(chains: list[dict], out_nodes: list[np.ndarray], sternum_x: np.ndarray):
+    """Node positions, kind, level and side (+1 outboard, -1 inboard, 0 sternum), as lists of
+    per-chain blocks in the global order, and the first global index of each rib's own nodes,
+    keyed by (side, level)."""
+    positions, kind = [sternum_x], [np.full(len(sternum_x), STERNUM)]
+    level_of, side_of = [np.zeros(len(sternum_x), int)], [np.zeros(len(sternum_x), int)]
+    owned_start: dict[tuple[str, int], int] = {}
+    n_next = len(sternum_x)
+    for side in SIDES:
+        sign = SIDE_SIGN[side]
+        for k, c in enumerate(chains):
+            own = out_nodes[k] if c["end"] == "free" else out_nodes[k][:-1]
+            owned_start[(side, c["level"])] = n_next
+            positions.append(own * np.array([1.0, sign, 1.0]))
+            n_bone_nodes = len(c["bone"])
+            kind.append(np.where(np.arange(len(own)) < n_bone_nodes, BONE, CARTILAGE))
+            level_of.append(np.full(len(own), c["level"]))
+            side_of.append(np.full(len(own), int(sign)))
+            n_next += len(own)
+    return positions, kind, level_of, side_of, owned_start
+
+
+def _rib_chains(chains, out_nodes, ends, owned_start, sternum_idx) -> list[RibChain]:
+    """Each rib's chain of global node indices: its own nodes, then the shared end node (on the
+    sternum or on the cartilage above) unless the rib ends free."""
+    ribs = []
+    for side in SIDES:
+        for k, c in enumerate(chains):
+            start = owned_start[(side, c["level"])]
+            n_own = len(out_nodes[k]) - (0 if c["end"] == "free" else 1)
+            idx = list(range(start, start + n_own))
+            end_kind, ref = ends[k]
+            if end_kind == "sternum":
+                idx.append(int(sternum_idx[ref]))
+            elif end_kind == "rib":
+                upper_level, j = ref
+                idx.append(owned_start[(side, upper_level)] + j)
+            ribs.append(
+                RibChain(
+                    name=f"{side}_{c['level']}",
+                    level=c["level"],
+                    side=side,
+                    nodes=np.asarray(idx, dtype=int),
+                    n_bone_segments=len(c["bone"]) - 1,
+                    end=c["end"],
+                )
+            )
+    return ribs
 
 
 def _soft_tissue(x0, normal, sternum_idx, g) -> np.ndarray:
