@@ -106,18 +106,8 @@ def replay_history(
     deflection = np.zeros(len(t))
     if len(t) == 0:
         return ReplayResult(cage.peak_rib_strains(), 0.0, cage.status, t, deflection)
-    groups = [
-        ([s for s in sources if s not in SIDE_SOURCES], radius_m, False),
-        ([s for s in sources if s in SIDE_SOURCES], side_radius_m, True),
-    ]
-    groups = [g for g in groups if g[0]]
-    # per group: radius, footprint and its loads at every substep, (records - 1, substeps, ...)
-    spreads = [
-        (radius, footprint, *_substep_loads(arrays, len(t), group_sources, substeps))
-        for group_sources, radius, footprint in groups
-    ]
-    geom, free_dof = cage.geometry, cage.network.free_dof
-    no_force = np.zeros(len(free_dof))
+    spreads = _group_loads(arrays, len(t), sources, substeps, radius_m, side_radius_m)
+    no_force = np.zeros(len(cage.network.free_dof))
     states = _StateBuffer(cage)
     last = len(t) - 1
     for k in range(1, len(t)):
@@ -129,28 +119,48 @@ def replay_history(
                 # final substep it leaves cage.last_load as a step-by-step replay did
                 loads = [PointLoads(p[k - 1, j], f[k - 1, j], r, fp) for r, fp, p, f, _ in spreads]
                 cage.step(dt, loads)
-                continue
-            # RibCage.step without what a replay does not use (the load resultants and the
-            # reaction on the thorax), its states' peaks recorded in blocks. The groups' node
-            # forces add up in the order RibCage.evaluate_loads adds them (a group without
-            # force would add exact zeros, so it is left out).
-            cage.t_s += dt
-            skin = geom.skin_points(cage._pos)
-            node_forces = None
-            for radius, footprint, p, f, loaded in spreads:
-                if loaded[k - 1, j]:
-                    part, _ = spread_point_forces(
-                        geom, skin, p[k - 1, j], f[k - 1, j], radius, footprint
-                    )
-                    node_forces = part if node_forces is None else node_forces + part
-            f_free = no_force if node_forces is None else node_forces.reshape(-1)[free_dof]
-            if cage._advance(dt, f_free, solver):
+            elif _lean_substep(cage, dt, solver, spreads, k - 1, j, no_force):
                 states.add(cage._u)
         deflection[k] = cage.chest_deflection_mm(peak=False)
     states.flush()
     return ReplayResult(
         cage.peak_rib_strains(), cage.chest_deflection_mm(), cage.status, t, deflection
     )
+
+
+def _group_loads(arrays: dict, n: int, sources, substeps: int, radius_m, side_radius_m) -> list:
+    """Per load group, the point-spread sources and the side-pad footprints (a group without
+    sources left out): its radius, footprint flag and its loads at every substep
+    (_substep_loads, (n - 1, substeps, ...))."""
+    groups = [
+        ([s for s in sources if s not in SIDE_SOURCES], radius_m, False),
+        ([s for s in sources if s in SIDE_SOURCES], side_radius_m, True),
+    ]
+    groups = [g for g in groups if g[0]]
+    return [
+        (radius, footprint, *_substep_loads(arrays, n, group_sources, substeps))
+        for group_sources, radius, footprint in groups
+    ]
+
+
+def _lean_substep(cage: RibCage, dt: float, solver, spreads: list, i: int, j: int, no_force):
+    """Substep j after record i: RibCage.step without what a replay does not use (the load
+    resultants and the reaction on the thorax, whose peaks the caller records in blocks).
+    False if the step failed (RibCage._advance: status set, state kept).
+
+    The groups' node forces add up in the order RibCage.evaluate_loads adds them (a group
+    without force would add exact zeros, so it is left out).
+    """
+    geom = cage.geometry
+    cage.t_s += dt
+    skin = geom.skin_points(cage._pos)
+    node_forces = None
+    for radius, footprint, p, f, loaded in spreads:
+        if loaded[i, j]:
+            part, _ = spread_point_forces(geom, skin, p[i, j], f[i, j], radius, footprint)
+            node_forces = part if node_forces is None else node_forces + part
+    f_free = no_force if node_forces is None else node_forces.reshape(-1)[cage.network.free_dof]
+    return cage._advance(dt, f_free, solver)
 
 
 def _substep_loads(arrays: dict, n: int, sources, substeps: int):
