@@ -336,6 +336,29 @@ def belt_loads(
     n = len(positions)
     if tension_n <= 0.0 or len(path) < 2:
         return no_load(n)
+    route = _current_route(geom, path, width_m, state)
+    ground = _webbing_ground(geom, route, positions)
+    guess = state.x_m if state is not None else None
+    x, contact = _string_on_foundation(
+        route.s_pts, ground, route.k_bin, route.fixed, route.x_fixed, tension_n, guess
+    )
+    if state is not None:
+        state.x_m = x
+
+    nodes, node_bin = route.nodes, route.node_bin
+    push = np.zeros(len(route.s_pts))  # flesh reaction per stretch (N)
+    push[contact] = route.k_bin[contact] * (ground[contact] - x[contact])
+    forces = np.zeros((n, 3))
+    stiffness = np.zeros((n, 3))
+    forces[nodes, 0] = -push[node_bin] * route.share
+    stiffness[nodes, 0] = np.where(contact[node_bin], route.k_bin[node_bin] * route.share, 0.0)
+    direct_f, direct_m = _support_reactions(geom, route, path, x, tension_n, forces)
+    return _finish(forces, positions, direct_f, direct_m, stiffness)
+
+
+def _current_route(geom, path: np.ndarray, width_m: float, state: BeltState | None) -> _BeltRoute:
+    """The state's route if the path moved less than ROUTE_REUSE_M since it was made, else a
+    new one (kept in the state, whose warm start it drops)."""
     reuse = (
         state is not None
         and state.path_m is not None
@@ -345,25 +368,22 @@ def belt_loads(
     route = state.route if reuse else _belt_route(geom, path, width_m)
     if state is not None and not reuse:
         state.path_m, state.route, state.x_m = path.copy(), route, None
-    m = len(route.s_pts)
-    nodes, node_bin = route.nodes, route.node_bin
+    return route
+
+
+def _webbing_ground(geom, route: _BeltRoute, positions) -> np.ndarray:
+    """Per stretch, the skin height x of its highest node under the webbing (-inf: none)."""
+    nodes = route.nodes
     skin_x = positions[nodes, 0] + geom.soft_tissue_m[nodes] * geom.normal[nodes, 0]
-    ground = np.full(m, -np.inf)
+    ground = np.full(len(route.s_pts), -np.inf)
     if len(nodes):
         ground[route.bins] = np.maximum.reduceat(skin_x, route.bin_start)
-    guess = state.x_m if state is not None else None
-    x, contact = _string_on_foundation(
-        route.s_pts, ground, route.k_bin, route.fixed, route.x_fixed, tension_n, guess
-    )
-    if state is not None:
-        state.x_m = x
+    return ground
 
-    push = np.zeros(m)  # flesh reaction per stretch (N)
-    push[contact] = route.k_bin[contact] * (ground[contact] - x[contact])
-    forces = np.zeros((n, 3))
-    stiffness = np.zeros((n, 3))
-    forces[nodes, 0] = -push[node_bin] * route.share
-    stiffness[nodes, 0] = np.where(contact[node_bin], route.k_bin[node_bin] * route.share, 0.0)
+
+def _support_reactions(geom, route: _BeltRoute, path, x, tension_n, forces):
+    """Force and moment on the thorax from the webbing's interior supports off the cage, the
+    clavicle's sternal share of each added to `forces` (the medial clavicle nodes) in place."""
     direct_f, direct_m = np.zeros(3), np.zeros(3)
     for b in np.flatnonzero(route.fixed[1:-1]) + 1:
         s3 = route.s_pts[b - 1 : b + 2]
@@ -377,7 +397,7 @@ def belt_loads(
             forces[medial] += sternal * f / len(medial)
         direct_f += (1.0 - sternal) * f
         direct_m += moment_sum(pts[1:2], (1.0 - sternal) * f[None])
-    return _finish(forces, positions, direct_f, direct_m, stiffness)
+    return direct_f, direct_m
 
 
 def _clavicle_share(geom, point: np.ndarray) -> float:
