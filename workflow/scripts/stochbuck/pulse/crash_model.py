@@ -125,42 +125,10 @@ def _pair_force_law(case: CrashCase, crush_grid_m: np.ndarray) -> np.ndarray:
 
 def simulate_crash(case: CrashCase, t_end_s: float = 0.4) -> dict:
     """Integrate one crash; returns fine time, deceleration and delta-V of vehicle 1."""
-    if case.partner_mass_kg is None:
-        reduced_mass_kg = case.mass_kg
-    else:
-        reduced_mass_kg = (
-            case.mass_kg * case.partner_mass_kg / (case.mass_kg + case.partner_mass_kg)
-        )
-    crush_grid_m = np.linspace(0.0, 3.0, 3001)
-    load_table_n = _pair_force_law(case, crush_grid_m)
-    initial_stiffness_n_per_m = load_table_n[1] / crush_grid_m[1]
-    damping_ns_per_m = (
-        case.damping_ratio * 2.0 * np.sqrt(initial_stiffness_n_per_m * reduced_mass_kg)
-    )
+    reduced_mass_kg = _reduced_mass_kg(case)
+    load_force_n = _loading_force_law(case, reduced_mass_kg)
     v0_mps = case.closing_speed_kmh * KMH_TO_MPS
-
-    def load_force_n(x_m, v_mps):
-        static_n = np.interp(x_m, crush_grid_m, load_table_n)
-        return static_n + damping_ns_per_m * np.maximum(v_mps, 0.0)
-
-    def loading(_t, y):
-        return [y[1], -load_force_n(y[0], y[1]) / reduced_mass_kg]
-
-    def stopped(_t, y):
-        return y[1]
-
-    stopped.terminal = True
-    stopped.direction = -1
-    first = solve_ivp(
-        loading,
-        (0.0, t_end_s),
-        [0.0, v0_mps],
-        events=stopped,
-        dense_output=True,
-        max_step=ODE_MAX_STEP_S,
-        rtol=1e-8,
-        atol=1e-9,
-    )
+    first = _loading_phase(load_force_n, reduced_mass_kg, v0_mps, t_end_s)
     if first.status != 1:
         raise RuntimeError(f"crash did not stop within {t_end_s} s (case {case})")
     t_stop_s = first.t_events[0][0]
@@ -168,41 +136,13 @@ def simulate_crash(case: CrashCase, t_end_s: float = 0.4) -> dict:
     f_max_n = load_force_n(x_max_m, 0.0)
     secant_n_per_m = f_max_n / x_max_m
     k_unload_n_per_m = case.unload_stiffness_factor * secant_n_per_m
-
-    def unload_force_n(x_m):
-        return np.maximum(f_max_n - k_unload_n_per_m * (x_max_m - x_m), 0.0)
-
-    def unloading(_t, y):
-        return [y[1], -unload_force_n(y[0]) / reduced_mass_kg]
-
-    def separated(_t, y):
-        return f_max_n - k_unload_n_per_m * (x_max_m - y[0])
-
-    separated.terminal = True
-    separated.direction = -1
-    second = solve_ivp(
-        unloading,
-        (t_stop_s, t_end_s),
-        [x_max_m, 0.0],
-        events=separated,
-        dense_output=True,
-        max_step=ODE_MAX_STEP_S,
-        rtol=1e-8,
-        atol=1e-9,
+    second, unload_force_n = _unloading_phase(
+        f_max_n, k_unload_n_per_m, x_max_m, reduced_mass_kg, t_stop_s, t_end_s
     )
     t_sep_s = second.t_events[0][0] if second.status == 1 else second.t[-1]
-
-    # Evaluate both phases on one fine grid; deceleration from the force law.
-    t_fine_s = np.arange(0.0, t_sep_s + FINE_STEP_S, FINE_STEP_S)
-    in_loading = t_fine_s <= t_stop_s
-    force_n = np.zeros_like(t_fine_s)
-    x1, v1 = first.sol(t_fine_s[in_loading])
-    force_n[in_loading] = load_force_n(x1, v1)
-    in_unloading = ~in_loading & (t_fine_s < t_sep_s)
-    force_n[in_unloading] = unload_force_n(second.sol(t_fine_s[in_unloading])[0])
-    decel_mps2 = force_n / case.mass_kg
-    steps = np.diff(t_fine_s)
-    dv_mps = np.concatenate([[0.0], np.cumsum(0.5 * (decel_mps2[1:] + decel_mps2[:-1]) * steps)])
+    t_fine_s, decel_mps2, dv_mps = _fine_pulse(
+        first, second, load_force_n, unload_force_n, t_stop_s, t_sep_s, case.mass_kg
+    )
     # Exact vehicle-1 delta-V from momentum: closing speed change times the mass share.
     v_sep_mps = second.sol(t_sep_s)[1]
     mass_share = reduced_mass_kg / case.mass_kg
@@ -214,6 +154,90 @@ def simulate_crash(case: CrashCase, t_end_s: float = 0.4) -> dict:
         "delta_v_momentum_mps": float((v0_mps - v_sep_mps) * mass_share),
         "max_crush_m": float(x_max_m),
     }
+
+
+def _reduced_mass_kg(case: CrashCase) -> float:
+    if case.partner_mass_kg is None:
+        return case.mass_kg
+    return case.mass_kg * case.partner_mass_kg / (case.mass_kg + case.partner_mass_kg)
+
+
+def _loading_force_law(case: CrashCase, reduced_mass_kg: float):
+    """Loading force F(x, v): the pair's force law on a 1 mm table plus the viscous term c v
+    (v > 0), c at `damping_ratio` of critical for the law's initial stiffness."""
+    crush_grid_m = np.linspace(0.0, 3.0, 3001)
+    load_table_n = _pair_force_law(case, crush_grid_m)
+    initial_stiffness_n_per_m = load_table_n[1] / crush_grid_m[1]
+    damping_ns_per_m = (
+        case.damping_ratio * 2.0 * np.sqrt(initial_stiffness_n_per_m * reduced_mass_kg)
+    )
+
+    def load_force_n(x_m, v_mps):
+        static_n = np.interp(x_m, crush_grid_m, load_table_n)
+        return static_n + damping_ns_per_m * np.maximum(v_mps, 0.0)
+
+    return load_force_n
+
+
+def _until(rhs, event, t_span_s, y0):
+    """solve_ivp of (crush, closing speed) up to the first downward zero of event(t, y)."""
+    event.terminal = True
+    event.direction = -1
+    return solve_ivp(
+        rhs,
+        t_span_s,
+        y0,
+        events=event,
+        dense_output=True,
+        max_step=ODE_MAX_STEP_S,
+        rtol=1e-8,
+        atol=1e-9,
+    )
+
+
+def _loading_phase(load_force_n, reduced_mass_kg: float, v0_mps: float, t_end_s: float):
+    """From first contact until the closing speed reaches 0 (maximum crush)."""
+
+    def loading(_t, y):
+        return [y[1], -load_force_n(y[0], y[1]) / reduced_mass_kg]
+
+    def stopped(_t, y):
+        return y[1]
+
+    return _until(loading, stopped, (0.0, t_end_s), [0.0, v0_mps])
+
+
+def _unloading_phase(f_max_n, k_unload_n_per_m, x_max_m, reduced_mass_kg, t_stop_s, t_end_s):
+    """Elastic unloading from the maximum crush until the force reaches 0 (separation); the
+    solution and the unloading force law F(x)."""
+
+    def unload_force_n(x_m):
+        return np.maximum(f_max_n - k_unload_n_per_m * (x_max_m - x_m), 0.0)
+
+    def unloading(_t, y):
+        return [y[1], -unload_force_n(y[0]) / reduced_mass_kg]
+
+    def separated(_t, y):
+        return f_max_n - k_unload_n_per_m * (x_max_m - y[0])
+
+    second = _until(unloading, separated, (t_stop_s, t_end_s), [x_max_m, 0.0])
+    return second, unload_force_n
+
+
+def _fine_pulse(first, second, load_force_n, unload_force_n, t_stop_s, t_sep_s, mass_kg):
+    """Both phases on one fine grid: time, vehicle-1 deceleration from the force law, and its
+    delta-V (trapezoidal integral)."""
+    t_fine_s = np.arange(0.0, t_sep_s + FINE_STEP_S, FINE_STEP_S)
+    in_loading = t_fine_s <= t_stop_s
+    force_n = np.zeros_like(t_fine_s)
+    x1, v1 = first.sol(t_fine_s[in_loading])
+    force_n[in_loading] = load_force_n(x1, v1)
+    in_unloading = ~in_loading & (t_fine_s < t_sep_s)
+    force_n[in_unloading] = unload_force_n(second.sol(t_fine_s[in_unloading])[0])
+    decel_mps2 = force_n / mass_kg
+    steps = np.diff(t_fine_s)
+    dv_mps = np.concatenate([[0.0], np.cumsum(0.5 * (decel_mps2[1:] + decel_mps2[:-1]) * steps)])
+    return t_fine_s, decel_mps2, dv_mps
 
 
 def edr_record(t_s, dv_mps, record_length_s: float, step_s: float = EDR_STEP_S) -> np.ndarray:
