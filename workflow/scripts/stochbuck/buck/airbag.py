@@ -22,7 +22,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .world import MM
+from .world import MM, MS
 
 BAR = 1.0e5
 
@@ -97,8 +97,8 @@ class Airbag:
         r_nom = ab["nominal_radius_mm"] * MM
         self.volume = ab["nominal_volume_l"] * 1e-3 * (self.radius / r_nom) ** 3
         self.depth = ab["depth_factor"] * self.volume / (np.pi * self.radius**2)
-        self.t_trigger = float(sample["airbag_trigger_ms"]) * MM
-        self.t_inf = ab["inflation_time_ms"] * MM
+        self.t_trigger = float(sample["airbag_trigger_ms"]) * MS
+        self.t_inf = ab["inflation_time_ms"] * MS
         self.p_atm = ab["atmospheric_pressure_bar"] * BAR
         self.rt = float(ab["gas_rt_j_per_kg"])
         self.vent_cda = ab["vent_discharge_coefficient"] * ab["vent_area_mm2"] * MM * MM

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .world import KN, MM
+from .world import KN, MM, MS
 
 FIXED, THORAX, ABDOMEN, PELVIS = "fixed", "thorax", "abdomen", "pelvis"
 
@@ -80,7 +80,7 @@ class Belt:
         self.limiter = limiter
         self.f_pre = float(sample["belt_pretensioner_kn"]) * KN
         self.f_lim = float(sample["belt_limiter_kn"]) * KN
-        self.pre_t = np.asarray(bc["pretensioner_curve_ms"], float) * MM
+        self.pre_t = np.asarray(bc["pretensioner_curve_ms"], float) * MS
         self.pre_f = np.asarray(bc["pretensioner_curve_force"], float)
         self.pre_stroke = bc["pretensioner_max_stroke_mm"] * MM
         self.lim_x = np.asarray(bc["limiter_curve_mm"], float) * MM

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import pulse as pulse_mod
-from .world import MM
+from .world import MM, MS
 
 
 @dataclass(frozen=True)
@@ -81,7 +81,7 @@ class BuckMotion:
 
 
 def end_time_s(duration_ms: float, solver: dict) -> float:
-    t_end = duration_ms * MM + float(solver["post_pulse_time_s"])
+    t_end = duration_ms * MS + float(solver["post_pulse_time_s"])
     return float(np.clip(t_end, solver["min_end_time_s"], solver["max_end_time_s"]))
 
 
@@ -111,7 +111,7 @@ def buck_motion(sample: dict, basis, dt_s: float, t_end_s: float, with_pulse: bo
     yaw_rate = pulse_mod.yaw_rate_history(_required(sample, "yaw_scale"), dv)
     yaw = np.concatenate([[0.0], np.cumsum(0.5 * (yaw_rate[1:] + yaw_rate[:-1]) * dt_s)])
     crush = np.concatenate([[0.0], np.cumsum(0.5 * (dv[1:] + dv[:-1]) * dt_s)])
-    pulse_end = duration_ms * MM
+    pulse_end = duration_ms * MS
     k_end = min(int(round(pulse_end / dt_s)), n_steps)
     crush_final = crush[k_end]
     frac = np.clip(crush / crush_final, 0.0, 1.0) if crush_final > 0.0 else np.zeros_like(crush)

@@ -34,8 +34,9 @@ with _stdout_to_stderr():
     import pybullet
     from pybullet_utils.bullet_client import BulletClient
 
-MM = 1.0e-3
-KN = 1.0e3
+MM = 1.0e-3  # metres per millimetre
+MS = 1.0e-3  # seconds per millisecond
+KN = 1.0e3  # newtons per kilonewton
 
 REQUIRED_SECTIONS = (
     "pulse_basis_file",
