@@ -59,234 +59,243 @@ def _cylinder_inertia(m, r, h) -> np.ndarray:
     return np.array([side, side, 0.5 * m * r * r])
 
 
+# One row per segment, in link order (the row index - 1 is the pybullet link index; the pelvis
+# is the base): name, parent, joint type, passive-joint entry in occupant.joints, mass entry
+# (_Body.segment_mass) and inertia model: "ellipsoid" = solid ellipsoid of the contact shape
+# (de Leva gives the whole trunk only); "cylinder" = solid cylinder of the neck capsule;
+# "gyration" = de Leva radii of gyration; "with_hand" = forearm radii of gyration plus the hand
+# as a point mass (the forearm link carries the hand). Positions: _trunk, _arm and _leg.
+SEGMENT_TABLE = (
+    ("pelvis", None, None, None, "lower_trunk", "ellipsoid"),
+    ("abdomen", "pelvis", SPHERICAL, "lumbar", "middle_trunk", "ellipsoid"),
+    ("thorax", "abdomen", SPHERICAL, "thoracic", "upper_trunk", "ellipsoid"),
+    ("neck", "thorax", SPHERICAL, "lower_neck", "neck", "cylinder"),
+    ("head", "neck", SPHERICAL, "upper_neck", "head", "gyration"),
+    ("upper_arm_left", "thorax", SPHERICAL, "shoulder", "upper_arm", "gyration"),
+    ("forearm_left", "upper_arm_left", REVOLUTE, "elbow", "forearm_and_hand", "with_hand"),
+    ("upper_arm_right", "thorax", SPHERICAL, "shoulder", "upper_arm", "gyration"),
+    ("forearm_right", "upper_arm_right", REVOLUTE, "elbow", "forearm_and_hand", "with_hand"),
+    ("thigh_left", "pelvis", SPHERICAL, "hip", "thigh", "gyration"),
+    ("shank_left", "thigh_left", REVOLUTE, "knee", "shank", "gyration"),
+    ("foot_left", "shank_left", REVOLUTE, "ankle", "foot", "gyration"),
+    ("thigh_right", "pelvis", SPHERICAL, "hip", "thigh", "gyration"),
+    ("shank_right", "thigh_right", REVOLUTE, "knee", "shank", "gyration"),
+    ("foot_right", "shank_right", REVOLUTE, "ankle", "foot", "gyration"),
+)
+# de Leva 1996 (male): centre of mass from the proximal joint, fraction of the segment length
+# (head: of vertex-C7, so the head's includes the neck)
+COM_FRACTION = {
+    "head": 0.5002,
+    "upper_arm": 0.5772,
+    "forearm": 0.4574,
+    "hand": 0.79,
+    "thigh": 0.4095,
+    "shank": 0.4395,
+}
+SIDES = (("left", 1.0), ("right", -1.0))  # sign of buck y
+
+
+@dataclass
+class _Place:
+    """Where a segment sits at rest: joint, axes, CoM (buck coordinates) and contact shape."""
+
+    joint: np.ndarray
+    axes: np.ndarray
+    com: np.ndarray
+    shape: dict
+    inertia: np.ndarray | None = None  # only for the "with_hand" inertia model
+
+
+class _Body:
+    """Scaled de Leva lengths and masses of the occupant, and its torso line."""
+
+    def __init__(self, occ: dict):
+        scale = occ["stature_mm"] / occ["reference_stature_mm"]
+        self.length = {k: v * MM * scale for k, v in occ["lengths_mm"].items()}
+        body = occ["body_mass_kg"]
+        self.mass = {k: v * 0.01 * body for k, v in occ["mass_percent"].items()}
+        self.gyr = occ["gyration_percent"]
+        self.semi = {k: np.asarray(v) * MM for k, v in occ["ellipsoid_semi_axes_mm"].items()}
+        angle = np.radians(occ["torso_angle_deg"])
+        self.up = np.array([-np.sin(angle), 0.0, np.cos(angle)])  # torso line
+        self.neck_len = occ["neck_length_mm"] * MM
+        # torso-line distances of the lumbar and thoracic joints and of C7
+        self.s1 = self.length["lower_trunk"]
+        self.s2 = self.s1 + self.length["middle_trunk"]
+        self.s3 = self.s2 + self.length["upper_trunk"]
+        neck_fraction = occ["neck_mass_fraction_of_head"]
+        self.segment_mass = self.mass | {
+            "head": self.mass["head"] * (1.0 - neck_fraction),
+            "neck": self.mass["head"] * neck_fraction,
+            "forearm_and_hand": self.mass["forearm"] + self.mass["hand"],
+        }
+
+
 def build_segments(occ: dict, steering_grips: tuple[np.ndarray, np.ndarray]) -> list[Segment]:
     """Seated posture in buck coordinates; steering_grips = (left, right) hand points on the rim."""
-    scale = occ["stature_mm"] / occ["reference_stature_mm"]
-    length = {k: v * MM * scale for k, v in occ["lengths_mm"].items()}
-    body = occ["body_mass_kg"]
-    mass = {k: v * 0.01 * body for k, v in occ["mass_percent"].items()}
-    gyr = occ["gyration_percent"]
-    semi = {k: np.asarray(v) * MM for k, v in occ["ellipsoid_semi_axes_mm"].items()}
-    angle = np.radians(occ["torso_angle_deg"])
-    up = np.array([-np.sin(angle), 0.0, np.cos(angle)])  # torso line
-    trunk_axes = _segment_axes(up)
-    head_mass = mass["head"] * (1.0 - occ["neck_mass_fraction_of_head"])
-    neck_mass = mass["head"] * occ["neck_mass_fraction_of_head"]
-    neck_len = occ["neck_length_mm"] * MM
-    segs: list[Segment] = []
+    body = _Body(occ)
+    places = _trunk(body, occ)
+    for (side, sign), grip in zip(SIDES, steering_grips):
+        places |= _arm(body, occ, side, sign, grip)
+    for side, sign in SIDES:
+        places |= _leg(body, occ, side, sign)
+    segments = []
+    for name, parent, joint, joint_class, mass_key, inertia_model in SEGMENT_TABLE:
+        place, mass = places[name], body.segment_mass[mass_key]
+        inertia = _inertia(inertia_model, name, mass_key, mass, place, body)
+        segments.append(
+            Segment(
+                name, parent, joint, joint_class, place.joint, place.axes, place.com, mass,
+                inertia, place.shape,
+            )
+        )  # fmt: skip
+    return segments
 
-    s1 = length["lower_trunk"]
-    s2 = s1 + length["middle_trunk"]
-    s3 = s2 + length["upper_trunk"]
-    pelvis_c = np.asarray(occ["pelvis_centre_mm"]) * MM
-    segs.append(
-        Segment(
-            "pelvis",
-            None,
-            None,
-            None,
-            np.zeros(3),
-            np.eye(3),
-            pelvis_c,
-            mass["lower_trunk"],
-            _ellipsoid_inertia(mass["lower_trunk"], semi["pelvis"]),
-            {"type": "ellipsoid", "semi": semi["pelvis"]},
-        )
-    )
-    abd_c = (s1 + 0.5 * length["middle_trunk"]) * up
-    segs.append(
-        Segment(
-            "abdomen",
-            "pelvis",
-            SPHERICAL,
-            "lumbar",
-            s1 * up,
-            trunk_axes,
-            abd_c,
-            mass["middle_trunk"],
-            _ellipsoid_inertia(mass["middle_trunk"], semi["abdomen"]),
-            {"type": "ellipsoid", "semi": semi["abdomen"]},
-        )
-    )
-    tho_c = (s2 + 0.5 * length["upper_trunk"]) * up
-    segs.append(
-        Segment(
-            "thorax",
-            "abdomen",
-            SPHERICAL,
-            "thoracic",
-            s2 * up,
-            trunk_axes,
-            tho_c,
-            mass["upper_trunk"],
-            _ellipsoid_inertia(mass["upper_trunk"], semi["thorax"]),
-            {"type": "ellipsoid", "semi": semi["thorax"]},
-        )
-    )
-    r_neck = occ["neck_radius_mm"] * MM
-    segs.append(
-        Segment(
-            "neck",
-            "thorax",
-            SPHERICAL,
-            "lower_neck",
-            s3 * up,
-            trunk_axes,
-            (s3 + 0.5 * neck_len) * up,
-            neck_mass,
-            _cylinder_inertia(neck_mass, r_neck, neck_len),
-            {"type": "capsule", "radius": r_neck, "length": neck_len},
-        )
-    )
+
+def _inertia(model: str, name: str, key: str, mass: float, place: _Place, body: _Body):
+    if model == "ellipsoid":
+        return _ellipsoid_inertia(mass, body.semi[name])
+    if model == "cylinder":
+        return _cylinder_inertia(mass, place.shape["radius"], place.shape["length"])
+    if model == "gyration":
+        return _gyration_inertia(mass, body.length[key], body.gyr[key])
+    if model == "with_hand":
+        return place.inertia
+    raise ValueError(f"occupant: unknown inertia model {model!r} for segment {name}")
+
+
+def _trunk(body: _Body, occ: dict) -> dict[str, _Place]:
+    """Pelvis, abdomen, thorax and neck along the torso line, the head upright on C1."""
+    length, up, semi, s1, s2, s3 = body.length, body.up, body.semi, body.s1, body.s2, body.s3
+    trunk_axes = _segment_axes(up)
+    neck_len = body.neck_len
     c1 = (s3 + neck_len) * up
     # de Leva head CoM is 50 % of vertex-C7; measured from C1 that is the remainder above C1.
-    head_c = c1 + (0.5002 * length["head"] - neck_len) * np.array([0.0, 0.0, 1.0])
-    segs.append(
-        Segment(
-            "head",
-            "neck",
-            SPHERICAL,
-            "upper_neck",
-            c1,
+    head_c = c1 + (COM_FRACTION["head"] * length["head"] - neck_len) * np.array([0.0, 0.0, 1.0])
+    neck_shape = {"type": "capsule", "radius": occ["neck_radius_mm"] * MM, "length": neck_len}
+    return {
+        "pelvis": _Place(
+            np.zeros(3),
             np.eye(3),
-            head_c,
-            head_mass,
-            _gyration_inertia(head_mass, length["head"], gyr["head"]),
-            {"type": "sphere", "radius": occ["head_radius_mm"] * MM},
-        )
-    )
+            np.asarray(occ["pelvis_centre_mm"]) * MM,
+            {"type": "ellipsoid", "semi": semi["pelvis"]},
+        ),
+        "abdomen": _Place(
+            s1 * up,
+            trunk_axes,
+            (s1 + 0.5 * length["middle_trunk"]) * up,
+            {"type": "ellipsoid", "semi": semi["abdomen"]},
+        ),
+        "thorax": _Place(
+            s2 * up,
+            trunk_axes,
+            (s2 + 0.5 * length["upper_trunk"]) * up,
+            {"type": "ellipsoid", "semi": semi["thorax"]},
+        ),
+        "neck": _Place(s3 * up, trunk_axes, (s3 + 0.5 * neck_len) * up, neck_shape),
+        "head": _Place(
+            c1, np.eye(3), head_c, {"type": "sphere", "radius": occ["head_radius_mm"] * MM}
+        ),
+    }
 
-    shoulder_s = s3 - occ["shoulder_below_c7_mm"] * MM
+
+def _elbow(shoulder, grip, a: float, b: float, sign: float) -> np.ndarray:
+    """Elbow of a two-link arm (upper arm a, forearm-to-grip b) reaching the grip, dropped
+    downwards and outwards."""
+    d_vec = grip - shoulder
+    d = np.linalg.norm(d_vec)
+    if d >= a + b:
+        raise ValueError("occupant: steering grip out of reach; check steering.hub_mm")
+    e = d_vec / d
+    along = (d * d + a * a - b * b) / (2 * d)
+    h = np.sqrt(max(a * a - along * along, 0.0))
+    drop = np.array([0.0, 0.3 * sign, -1.0])
+    drop = _unit(drop - (drop @ e) * e)
+    return shoulder + along * e + h * drop
+
+
+def _forearm_with_hand(body: _Body) -> tuple[float, np.ndarray]:
+    """CoM distance from the elbow and inertia of the forearm carrying the hand."""
+    mass, fa_len = body.mass, body.length["forearm"]
+    com_fa = COM_FRACTION["forearm"] * fa_len
+    com_hand = fa_len + COM_FRACTION["hand"] * body.length["hand"]
+    com = (mass["forearm"] * com_fa + mass["hand"] * com_hand) / body.segment_mass[
+        "forearm_and_hand"
+    ]
+    inertia = _gyration_inertia(mass["forearm"], fa_len, body.gyr["forearm"])
+    inertia[:2] += mass["forearm"] * (com - com_fa) ** 2 + mass["hand"] * (com - com_hand) ** 2
+    return com, inertia
+
+
+def _arm(body: _Body, occ: dict, side: str, sign: float, grip) -> dict[str, _Place]:
+    """Upper arm and forearm from the shoulder to the hand's grip on the rim."""
+    length = body.length
+    shoulder_s = body.s3 - occ["shoulder_below_c7_mm"] * MM
     half_w = occ["shoulder_half_width_mm"] * MM
-    fa_mass = mass["forearm"] + mass["hand"]
-    for side, sign, grip in (("left", 1.0, steering_grips[0]), ("right", -1.0, steering_grips[1])):
-        shoulder = shoulder_s * up + sign * half_w * np.array([0.0, 1.0, 0.0])
-        a, b = length["upper_arm"], length["forearm"] + 0.5 * length["hand"]
-        d_vec = grip - shoulder
-        d = np.linalg.norm(d_vec)
-        if d >= a + b:
-            raise ValueError("occupant: steering grip out of reach; check steering.hub_mm")
-        e = d_vec / d
-        along = (d * d + a * a - b * b) / (2 * d)
-        h = np.sqrt(max(a * a - along * along, 0.0))
-        drop = np.array([0.0, 0.3 * sign, -1.0])
-        drop = _unit(drop - (drop @ e) * e)
-        elbow = shoulder + along * e + h * drop
-        d_ua, d_fa = _unit(elbow - shoulder), _unit(grip - elbow)
-        hinge = _unit(np.cross(d_fa, d_ua)) * sign
-        ua_axes = _segment_axes(d_ua, hinge)
-        fa_axes = _segment_axes(d_fa, hinge)
-        r_ua, r_fa = occ["upper_arm_radius_mm"] * MM, occ["forearm_radius_mm"] * MM
-        segs.append(
-            Segment(
-                f"upper_arm_{side}",
-                "thorax",
-                SPHERICAL,
-                "shoulder",
-                shoulder,
-                ua_axes,
-                shoulder + 0.5772 * a * d_ua,
-                mass["upper_arm"],
-                _gyration_inertia(mass["upper_arm"], a, gyr["upper_arm"]),
-                {
-                    "type": "capsule",
-                    "radius": r_ua,
-                    "length": max(a - 2 * r_ua, 0.01),
-                    "offset": (0.5 - 0.5772) * a,
-                },
-            )
-        )
-        fa_len = length["forearm"]
-        com_fa = 0.4574 * fa_len
-        com_hand = fa_len + 0.79 * length["hand"]
-        com = (mass["forearm"] * com_fa + mass["hand"] * com_hand) / fa_mass
-        inertia = _gyration_inertia(mass["forearm"], fa_len, gyr["forearm"])
-        inertia[:2] += mass["forearm"] * (com - com_fa) ** 2 + mass["hand"] * (com - com_hand) ** 2
-        segs.append(
-            Segment(
-                f"forearm_{side}",
-                f"upper_arm_{side}",
-                REVOLUTE,
-                "elbow",
-                elbow,
-                fa_axes,
-                elbow + com * d_fa,
-                fa_mass,
-                inertia,
-                {
-                    "type": "capsule",
-                    "radius": r_fa,
-                    "length": max(b - 2 * r_fa, 0.01),
-                    "offset": 0.5 * b - com,
-                    "grip": grip,
-                },
-            )
-        )
+    shoulder = shoulder_s * body.up + sign * half_w * np.array([0.0, 1.0, 0.0])
+    a, b = length["upper_arm"], length["forearm"] + 0.5 * length["hand"]
+    elbow = _elbow(shoulder, grip, a, b, sign)
+    d_ua, d_fa = _unit(elbow - shoulder), _unit(grip - elbow)
+    hinge = _unit(np.cross(d_fa, d_ua)) * sign
+    r_ua, r_fa = occ["upper_arm_radius_mm"] * MM, occ["forearm_radius_mm"] * MM
+    f_ua = COM_FRACTION["upper_arm"]
+    upper_shape = {
+        "type": "capsule",
+        "radius": r_ua,
+        "length": max(a - 2 * r_ua, 0.01),
+        "offset": (0.5 - f_ua) * a,
+    }
+    com, inertia = _forearm_with_hand(body)
+    fore_shape = {
+        "type": "capsule",
+        "radius": r_fa,
+        "length": max(b - 2 * r_fa, 0.01),
+        "offset": 0.5 * b - com,
+        "grip": grip,
+    }
+    return {
+        f"upper_arm_{side}": _Place(
+            shoulder, _segment_axes(d_ua, hinge), shoulder + f_ua * a * d_ua, upper_shape
+        ),
+        f"forearm_{side}": _Place(
+            elbow, _segment_axes(d_fa, hinge), elbow + com * d_fa, fore_shape, inertia
+        ),
+    }
 
+
+def _leg(body: _Body, occ: dict, side: str, sign: float) -> dict[str, _Place]:
+    """Thigh rising from the hip, shank leaning forward to the heel on the floor, flat foot."""
     th_ang, sh_ang = np.radians(occ["thigh_angle_deg"]), np.radians(occ["shank_angle_deg"])
     d_th = np.array([np.cos(th_ang), 0.0, np.sin(th_ang)])
     d_sh = np.array([np.sin(sh_ang), 0.0, -np.cos(sh_ang)])
     hip_w = occ["hip_half_width_mm"] * MM
     foot = np.asarray(occ["foot_box_mm"]) * MM
-    for side, sign in (("left", 1.0), ("right", -1.0)):
-        hip = np.array([0.0, sign * hip_w, 0.0])
-        knee = hip + length["thigh"] * d_th
-        ankle = knee + length["shank"] * d_sh
-        r_th, r_sh = occ["thigh_radius_mm"] * MM, occ["shank_radius_mm"] * MM
-        segs.append(
-            Segment(
-                f"thigh_{side}",
-                "pelvis",
-                SPHERICAL,
-                "hip",
-                hip,
-                _segment_axes(d_th),
-                hip + 0.4095 * length["thigh"] * d_th,
-                mass["thigh"],
-                _gyration_inertia(mass["thigh"], length["thigh"], gyr["thigh"]),
-                {
-                    "type": "capsule",
-                    "radius": r_th,
-                    "length": length["thigh"] - r_th,
-                    "offset": (0.5 - 0.4095) * length["thigh"] + 0.5 * r_th,
-                },
-            )
-        )
-        segs.append(
-            Segment(
-                f"shank_{side}",
-                f"thigh_{side}",
-                REVOLUTE,
-                "knee",
-                knee,
-                _segment_axes(d_sh),
-                knee + 0.4395 * length["shank"] * d_sh,
-                mass["shank"],
-                _gyration_inertia(mass["shank"], length["shank"], gyr["shank"]),
-                {
-                    "type": "capsule",
-                    "radius": r_sh,
-                    "length": length["shank"] - 2 * r_sh,
-                    "offset": (0.5 - 0.4395) * length["shank"],
-                },
-            )
-        )
-        foot_c = ankle + np.array([0.06, 0.0, -(foot[2] * 0.5 + 0.013)])
-        segs.append(
-            Segment(
-                f"foot_{side}",
-                f"shank_{side}",
-                REVOLUTE,
-                "ankle",
-                ankle,
-                np.eye(3),
-                foot_c,
-                mass["foot"],
-                _gyration_inertia(mass["foot"], length["foot"], gyr["foot"]),
-                {"type": "box", "half": 0.5 * foot, "offset_x": 0.01},
-            )
-        )
-    return segs
+    l_th, l_sh = body.length["thigh"], body.length["shank"]
+    f_th, f_sh = COM_FRACTION["thigh"], COM_FRACTION["shank"]
+    hip = np.array([0.0, sign * hip_w, 0.0])
+    knee = hip + l_th * d_th
+    ankle = knee + l_sh * d_sh
+    r_th, r_sh = occ["thigh_radius_mm"] * MM, occ["shank_radius_mm"] * MM
+    thigh_shape = {
+        "type": "capsule",
+        "radius": r_th,
+        "length": l_th - r_th,
+        "offset": (0.5 - f_th) * l_th + 0.5 * r_th,
+    }
+    shank_shape = {
+        "type": "capsule",
+        "radius": r_sh,
+        "length": l_sh - 2 * r_sh,
+        "offset": (0.5 - f_sh) * l_sh,
+    }
+    foot_c = ankle + np.array([0.06, 0.0, -(foot[2] * 0.5 + 0.013)])
+    return {
+        f"thigh_{side}": _Place(hip, _segment_axes(d_th), hip + f_th * l_th * d_th, thigh_shape),
+        f"shank_{side}": _Place(knee, _segment_axes(d_sh), knee + f_sh * l_sh * d_sh, shank_shape),
+        f"foot_{side}": _Place(
+            ankle, np.eye(3), foot_c, {"type": "box", "half": 0.5 * foot, "offset_x": 0.01}
+        ),
+    }
 
 
 def _ellipsoid_vertices(semi, n_lat=9, n_lon=16) -> list[list[float]]:
