@@ -9,6 +9,7 @@ Compliant parts use pybullet's contact stiffness/damping (force ~ k x penetratio
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,30 +39,23 @@ def _mm_range(values, where):
     return lo, hi
 
 
-def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.ndarray) -> list:
-    """All interior parts for one sample (Phase 1 offsets and frictions applied)."""
-    interior = cfg["interior"]
-    default_mu = float(interior["default_friction"])
-    parts: list[Part] = []
+# Box geometry of each part: (interior config, sample, occupant anchors) -> (centre, rotation,
+# half extents), buck coordinates in metres. The anchors are the resting occupant's knee_front
+# and head_back.
 
+
+def _seat_cushion(interior, sample, anchors):
     sc = interior["seat_cushion"]
     ang = np.radians(sc["angle_deg"])
     rot = rot_y(-ang)  # front edge up
     top = np.asarray(sc["top_point_mm"]) * MM
     length, thick = sc["length_mm"] * MM, sc["thickness_mm"] * MM
     local = np.array([sc["rear_x_mm"] * MM + 0.5 * length, 0.0, -0.5 * thick])
-    parts.append(
-        Part(
-            "seat_cushion",
-            top + rot @ local,
-            rot,
-            np.array([0.5 * length, 0.5 * sc["width_mm"] * MM, 0.5 * thick]),
-            float(sample["seat_friction"]),
-            sc["stiffness_kn_per_m"] * KN,
-            sc["damping_kns_per_m"] * KN,
-        )
-    )
+    half = np.array([0.5 * length, 0.5 * sc["width_mm"] * MM, 0.5 * thick])
+    return top + rot @ local, rot, half
 
+
+def _seat_back(interior, sample, anchors):
     sb = interior["seat_back"]
     back_ang = np.radians(sb["angle_deg"])
     a_hat = np.array([np.cos(back_ang), 0.0, np.sin(back_ang)])
@@ -71,153 +65,147 @@ def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.n
     bottom, top_b = _mm_range([sb["bottom_mm"], sb["top_mm"]], "interior.seat_back.bottom/top")
     centre = (-(sb["offset_behind_torso_line_mm"] * MM) - 0.5 * t_b) * a_hat
     centre = centre + 0.5 * (bottom + top_b) * u_hat
-    parts.append(
-        Part(
-            "seat_back",
-            centre,
-            rot_b,
-            np.array([0.5 * t_b, 0.5 * sb["width_mm"] * MM, 0.5 * (top_b - bottom)]),
-            float(sample["seat_friction"]),
-            sb["stiffness_kn_per_m"] * KN,
-            sb["damping_kns_per_m"] * KN,
-        )
-    )
+    half = np.array([0.5 * t_b, 0.5 * sb["width_mm"] * MM, 0.5 * (top_b - bottom)])
+    return centre, rot_b, half
 
-    hr = interior["head_rest"]
-    face_x = head_back[0] - hr["gap_mm"] * MM
-    parts.append(
-        Part(
-            "head_rest",
-            np.array([face_x - 0.05, 0.0, head_back[2]]),
-            np.eye(3),
-            np.array([0.05, 0.13, 0.1]),
-            default_mu,
-            hr["stiffness_kn_per_m"] * KN,
-            hr["damping_kns_per_m"] * KN,
-        )
-    )
 
+def _head_rest(interior, sample, anchors):
+    head_back = anchors["head_back"]
+    face_x = head_back[0] - interior["head_rest"]["gap_mm"] * MM
+    return np.array([face_x - 0.05, 0.0, head_back[2]]), np.eye(3), np.array([0.05, 0.13, 0.1])
+
+
+def _floor(interior, sample, anchors):
     fl = interior["floor"]
     x0, x1 = _mm_range(fl["x_range_mm"], "interior.floor.x_range_mm")
     z_top = fl["top_z_mm"] * MM
-    parts.append(
-        Part(
-            "floor",
-            np.array([0.5 * (x0 + x1), 0.0, z_top - 0.05]),
-            np.eye(3),
-            np.array([0.5 * (x1 - x0), 0.45, 0.05]),
-            default_mu,
-        )
-    )
+    centre = np.array([0.5 * (x0 + x1), 0.0, z_top - 0.05])
+    return centre, np.eye(3), np.array([0.5 * (x1 - x0), 0.45, 0.05])
+
+
+def _toe_pan(interior, sample, anchors):
     tp = interior["toe_pan"]
     tp_ang = np.radians(tp["angle_deg"])
     rot_t = rot_y(tp_ang)  # local -x face looks rearward and up
     n_face = rot_t @ np.array([-1.0, 0.0, 0.0])
     along = rot_t @ np.array([0.0, 0.0, 1.0])
-    p_face = np.array([tp["x_at_floor_mm"] * MM, 0.0, z_top])
-    parts.append(
-        Part(
-            "toe_pan",
-            p_face + 0.15 * along - 0.1 * n_face,
-            rot_t,
-            np.array([0.1, 0.45, 0.25]),
-            default_mu,
-            intrusion="floor",
-        )
-    )
+    p_face = np.array([tp["x_at_floor_mm"] * MM, 0.0, interior["floor"]["top_z_mm"] * MM])
+    return p_face + 0.15 * along - 0.1 * n_face, rot_t, np.array([0.1, 0.45, 0.25])
 
-    kb = interior["knee_bolster"]
+
+def _knee_bolster(interior, sample, anchors):
+    kb, knee_front = interior["knee_bolster"], anchors["knee_front"]
     tilt = np.radians(kb["face_tilt_deg"])
     rot_k = rot_y(-tilt)  # local -x face looks rearward and down
     n_k = rot_k @ np.array([-1.0, 0.0, 0.0])
     z0, z1 = _mm_range(kb["z_range_mm"], "interior.knee_bolster.z_range_mm")
-    face_point = np.array(
-        [
-            knee_front[0] + kb["knee_gap_mm"] * MM + float(sample["ip_distance_mm"]) * MM,
-            0.0,
-            knee_front[2],
-        ]
-    )
+    face_x = knee_front[0] + kb["knee_gap_mm"] * MM + float(sample["ip_distance_mm"]) * MM
+    face_point = np.array([face_x, 0.0, knee_front[2]])
     half_k = np.array([0.3, 0.5 * kb["width_mm"] * MM, 0.5 * (z1 - z0) / np.cos(tilt)])
-    k_knee = float(sample["knee_stiffness_kn_per_100mm"]) * KN / 0.1
-    parts.append(
-        Part(
-            "knee_bolster",
-            face_point - half_k[0] * n_k,
-            rot_k,
-            half_k,
-            float(sample["ip_friction"]),
-            k_knee,
-            kb["damping_kns_per_m"] * KN,
-            intrusion="ip",
-        )
-    )
+    return face_point - half_k[0] * n_k, rot_k, half_k
+
+
+def _upper_ip(interior, sample, anchors):
     ui = interior["upper_ip"]
     z0, z1 = _mm_range(ui["z_range_mm"], "interior.upper_ip.z_range_mm")
     x_face = (ui["x_front_face_mm"] + float(sample["ip_distance_mm"])) * MM
-    parts.append(
-        Part(
-            "upper_ip",
-            np.array([x_face + 0.15, 0.0, 0.5 * (z0 + z1)]),
-            np.eye(3),
-            np.array([0.15, 0.45, 0.5 * (z1 - z0)]),
-            float(sample["ip_friction"]),
-            ui["stiffness_kn_per_m"] * KN,
-            5.0 * KN,
-            intrusion="ip",
-        )
-    )
+    centre = np.array([x_face + 0.15, 0.0, 0.5 * (z0 + z1)])
+    return centre, np.eye(3), np.array([0.15, 0.45, 0.5 * (z1 - z0)])
 
+
+def _door_trim_y(interior, sample) -> float:
+    return (interior["door"]["y_trim_mm"] + float(sample["side_structure_distance_mm"])) * MM
+
+
+def _door(interior, sample, anchors):
     dr = interior["door"]
-    y_trim = (dr["y_trim_mm"] + float(sample["side_structure_distance_mm"])) * MM
     x0, x1 = _mm_range(dr["x_range_mm"], "interior.door.x_range_mm")
     z0, z1 = _mm_range(dr["z_range_mm"], "interior.door.z_range_mm")
-    door_mu = float(sample["door_friction"])
-    parts.append(
-        Part(
-            "door",
-            np.array([0.5 * (x0 + x1), y_trim + 0.05, 0.5 * (z0 + z1)]),
-            np.eye(3),
-            np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)]),
-            door_mu,
-            dr["stiffness_kn_per_m"] * KN,
-            dr["damping_kns_per_m"] * KN,
-            crush=CrushLaw.from_config(dr, "interior.door"),
-        )
-    )
+    centre = np.array([0.5 * (x0 + x1), _door_trim_y(interior, sample) + 0.05, 0.5 * (z0 + z1)])
+    return centre, np.eye(3), np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)])
+
+
+def _arm_rest(interior, sample, anchors):
     ar = interior["arm_rest"]
     x0, x1 = _mm_range(ar["x_range_mm"], "interior.arm_rest.x_range_mm")
     z0, z1 = _mm_range(ar["z_range_mm"], "interior.arm_rest.z_range_mm")
     width = ar["protrusion_mm"] * MM + 0.02
-    parts.append(
-        Part(
-            "arm_rest",
-            np.array(
-                [0.5 * (x0 + x1), y_trim - ar["protrusion_mm"] * MM + 0.5 * width, 0.5 * (z0 + z1)]
-            ),
-            np.eye(3),
-            np.array([0.5 * (x1 - x0), 0.5 * width, 0.5 * (z1 - z0)]),
-            door_mu,
-            ar["stiffness_kn_per_m"] * KN,
-            ar["damping_kns_per_m"] * KN,
-            crush=CrushLaw.from_config(ar, "interior.arm_rest"),
-        )
-    )
+    y_centre = _door_trim_y(interior, sample) - ar["protrusion_mm"] * MM + 0.5 * width
+    centre = np.array([0.5 * (x0 + x1), y_centre, 0.5 * (z0 + z1)])
+    return centre, np.eye(3), np.array([0.5 * (x1 - x0), 0.5 * width, 0.5 * (z1 - z0)])
+
+
+def _b_pillar(interior, sample, anchors):
     bp = interior["b_pillar"]
     x0, x1 = _mm_range(bp["x_range_mm"], "interior.b_pillar.x_range_mm")
     z0, z1 = _mm_range(bp["z_range_mm"], "interior.b_pillar.z_range_mm")
-    y_in = bp["y_inner_mm"] * MM
-    parts.append(
-        Part(
-            "b_pillar",
-            np.array([0.5 * (x0 + x1), y_in + 0.05, 0.5 * (z0 + z1)]),
-            np.eye(3),
-            np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)]),
-            default_mu,
-            300.0 * KN,
-            3.0 * KN,
+    centre = np.array([0.5 * (x0 + x1), bp["y_inner_mm"] * MM + 0.05, 0.5 * (z0 + z1)])
+    return centre, np.eye(3), np.array([0.5 * (x1 - x0), 0.05, 0.5 * (z1 - z0)])
+
+
+SECTION = "section"  # stiffness_kn_per_m / damping_kns_per_m of the part's interior section
+KNEE = "knee_stiffness_kn_per_100mm"  # the sample's knee-bolster stiffness (Table 5)
+
+
+@dataclass(frozen=True)
+class PartSpec:
+    """One interior part: name (= its interior section), box geometry, friction (a sample key;
+    None = interior.default_friction), contact stiffness and damping (SECTION, KNEE, a fixed
+    value in kN/m or kN s/m, or None for pybullet's rigid contact), intrusion (None, "ip" or
+    "floor") and whether the section's crush block makes it a crushable pad (padding.py)."""
+
+    name: str
+    box: Callable
+    friction: str | None = None
+    stiffness: str | float | None = None
+    damping: str | float | None = None
+    intrusion: str | None = None
+    crushable: bool = False
+
+
+# In body creation order. Fixed contact values, chosen: upper IP damping 5 kN s/m; B-pillar a
+# stiff 300 kN/m with 3 kN s/m.
+PART_TABLE = (
+    PartSpec("seat_cushion", _seat_cushion, "seat_friction", SECTION, SECTION),
+    PartSpec("seat_back", _seat_back, "seat_friction", SECTION, SECTION),
+    PartSpec("head_rest", _head_rest, None, SECTION, SECTION),
+    PartSpec("floor", _floor),
+    PartSpec("toe_pan", _toe_pan, intrusion="floor"),
+    PartSpec("knee_bolster", _knee_bolster, "ip_friction", KNEE, SECTION, intrusion="ip"),
+    PartSpec("upper_ip", _upper_ip, "ip_friction", SECTION, 5.0, intrusion="ip"),
+    PartSpec("door", _door, "door_friction", SECTION, SECTION, crushable=True),
+    PartSpec("arm_rest", _arm_rest, "door_friction", SECTION, SECTION, crushable=True),
+    PartSpec("b_pillar", _b_pillar, None, 300.0, 3.0),
+)
+
+
+def _contact_value(rule, section: dict, key: str, sample: dict) -> float | None:
+    """Contact stiffness (N/m) or damping (N s/m) of a part from its table rule."""
+    if rule is None:
+        return None
+    if rule == SECTION:
+        return section[key] * KN
+    if rule == KNEE:
+        return float(sample[KNEE]) * KN / 0.1
+    return rule * KN
+
+
+def build_parts(cfg: dict, sample: dict, knee_front: np.ndarray, head_back: np.ndarray) -> list:
+    """All interior parts for one sample (Phase 1 offsets and frictions applied)."""
+    interior = cfg["interior"]
+    default_mu = float(interior["default_friction"])
+    anchors = {"knee_front": knee_front, "head_back": head_back}
+    parts: list[Part] = []
+    for spec in PART_TABLE:
+        section = interior[spec.name]
+        centre, rot, half = spec.box(interior, sample, anchors)
+        friction = float(sample[spec.friction]) if spec.friction is not None else default_mu
+        stiffness = _contact_value(spec.stiffness, section, "stiffness_kn_per_m", sample)
+        damping = _contact_value(spec.damping, section, "damping_kns_per_m", sample)
+        crush = CrushLaw.from_config(section, f"interior.{spec.name}") if spec.crushable else None
+        parts.append(
+            Part(spec.name, centre, rot, half, friction, stiffness, damping, spec.intrusion, crush)
         )
-    )
     return parts
 
 
