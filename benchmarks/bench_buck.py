@@ -15,13 +15,14 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
 from stochbuck.buck import load_buck_config, run_sample  # noqa: E402
-from stochbuck.buck.kinematics import buck_motion, end_time_s  # noqa: E402
-from stochbuck.buck.run import SETTLE_SAMPLE, _Model, settled_state  # noqa: E402
+from stochbuck.buck.kinematics import end_time_s  # noqa: E402
+from stochbuck.buck.run import SampleWorld, default_settle_sample, settled_state  # noqa: E402
 from stochbuck.buck.world import new_client  # noqa: E402
 from stochbuck.design import sample_design  # noqa: E402
 from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
@@ -36,7 +37,8 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2015)
     args = parser.parse_args()
     cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
     catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
     design = sample_design(catalogue, args.n_samples, args.seed)
     client = new_client()
@@ -57,10 +59,10 @@ def main() -> None:
     median = float(np.median(times))
     n_steps = int(np.median(steps))
 
-    motion = buck_motion(SETTLE_SAMPLE, basis, dt, 0.01, with_pulse=False)
-    model = _Model(client, cfg, SETTLE_SAMPLE, motion)
-    model.occupant.set_state(settled_state(client, cfg))
-    model.attach_grips(cfg["steering"]["grip_force_n"])
+    # the settling world (settle sample, no intrusion) in its settled posture
+    world = SampleWorld(client, cfg, default_settle_sample(), None)
+    world.occupant.set_state(settled_state(client, cfg))
+    world.attach_grips(cfg["steering"]["grip_force_n"])
     start = time.perf_counter()
     for _ in range(n_steps):
         client.stepSimulation()

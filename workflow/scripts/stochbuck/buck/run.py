@@ -1,22 +1,26 @@
 """Run one sample or a batch through the buck: build, settle (cached), pulse, peaks.
 
-Per sample: resetSimulation, build interior, steering, occupant, belt and airbag from the
-sample's parameters, put the occupant in its settled posture (settled once per process and
-configuration under gravity alone, so a sample's result never depends on the batch), then step
-through the pulse. Numerical failures (non-finite state, blow-up, deep penetration) end the run
-with a status string instead of an exception.
+Per sample (`Simulation`): resetSimulation, build interior, steering, occupant, belt and airbag
+from the sample's parameters, put the occupant in its settled posture (settled once per process
+and configuration under gravity alone, with the catalogue's centre values, so a sample's result
+never depends on the batch), then step through the pulse. Numerical failures (non-finite state,
+blow-up, deep penetration) end the run with a status string instead of an exception.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import time
 from dataclasses import dataclass, field
+from decimal import Decimal
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from ..parameters import load_parameter_catalogue
 from .airbag import Airbag
 from .belt import Belt
 from .interior import Interior, build_parts
@@ -28,6 +32,7 @@ from .thorax import ThoraxLoadHistory
 from .world import (
     KN,
     MM,
+    MS,
     YawFrame,
     configure_engine,
     cross,
@@ -66,7 +71,8 @@ PEAK_COLUMNS = (
 # subtends +-30 deg there); five points 50 mm apart along the rim's lateral axis
 RIM_LINE_OFFSETS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
 SWITCHES = ("airbag_enabled", "pretensioner_enabled", "limiter_enabled")
-PHASE1 = (
+# Phase 1 (thesis Table 5): buck geometry morphing and restraint parameters
+BUCK_PARAMETERS = (
     "airbag_radius_mm",
     "steering_slide_mm",
     "steering_rotation_deg",
@@ -86,7 +92,8 @@ PHASE1 = (
     "door_friction",
     "buckle_friction",
 )
-PHASE3 = (
+# Phase 3 (thesis Table 10): the crash itself -- pulse, yaw and intrusion
+CRASH_PARAMETERS = (
     "delta_v_kmh",
     "pdof_deg",
     "duration_ms",
@@ -97,37 +104,58 @@ PHASE3 = (
     "ip_intrusion_mm",
     "floor_intrusion_mm",
 )
-# Settling uses fixed, sample-independent values (Table 5 means), so the settled posture is
-# the same for every sample; the sample's own geometry and frictions act from t = 0.
-SETTLE_SAMPLE = {
-    "airbag_radius_mm": 332.0,
-    "steering_slide_mm": 0.0,
-    "steering_rotation_deg": 0.0,
-    "side_structure_distance_mm": 0.0,
-    "ip_distance_mm": 0.0,
-    "airbag_pressure_scale": 1.31,
-    "airbag_trigger_ms": 20.9,
-    "steering_column_force_kn": 4.8,
-    "steering_rim_force_kn": 2.8,
-    "belt_pretensioner_kn": 1.93,
-    "belt_limiter_kn": 3.94,
-    "knee_stiffness_kn_per_100mm": 9.45,
-    "belt_friction": 0.3,
-    "seat_friction": 0.3,
-    "ip_friction": 0.3,
-    "airbag_friction": 0.3,
-    "door_friction": 0.3,
-    "buckle_friction": 0.18,
-    "delta_v_kmh": 1.0,
-    "pdof_deg": 0.0,
-    "duration_ms": 100.0,
-    "ev1": 0.0,
-    "ev2": 0.0,
-    "ev3": 0.0,
-    "yaw_scale": 0.0,
-    "ip_intrusion_mm": 0.0,
-    "floor_intrusion_mm": 0.0,
-}
+# time histories of a run (SampleResult.histories), recorded every record_interval_s
+HISTORY_KEYS = (
+    "t_s",
+    "head_m",
+    "thorax_m",
+    "pelvis_m",
+    "shoulder_belt_n",
+    "lap_belt_n",
+    "retractor_n",
+    "payout_m",
+    "airbag_n",
+    "airbag_pressure_pa",
+    "side_structure_n",
+    "knee_n",
+    "yaw_rad",
+    "column_stroke_m",
+    "chest_load_n",
+)
+# the catalogue whose centre values the occupant settles with, unless a caller passes its own
+DEFAULT_PARAMETERS_FILE = Path(__file__).resolve().parents[4] / "config" / "parameters.yaml"
+
+
+def _centre(marginal) -> float:
+    """Centre of a catalogue distribution: the published location before any truncation.
+
+    normal: mu; lognormal: exp(meanlog), its median; uniform: the midpoint, taken in decimal
+    (0.2-0.4 gives 0.3, where binary floating point gives 0.30000000000000004).
+    """
+    spec = marginal.spec
+    if marginal.family == "normal":
+        return float(spec["mu"])
+    if marginal.family == "lognormal":
+        return float(np.exp(spec["meanlog"]))
+    if marginal.family == "uniform":
+        return float((Decimal(repr(spec["min"])) + Decimal(repr(spec["max"]))) / 2)
+    raise ValueError(f"{marginal.name}: no centre value for family {marginal.family!r}")
+
+
+def settle_sample(catalogue: dict) -> dict:
+    """The Phase-1 values the occupant settles with: each at its distribution's centre.
+
+    Settling is sample independent, so the settled posture is the same for every sample; the
+    sample's own geometry and frictions act from t = 0. The centre is the published value (for
+    a truncated normal its mu, not the truncated median that nominal_sample gives).
+    """
+    return {name: _centre(catalogue[name]) for name in BUCK_PARAMETERS}
+
+
+@functools.cache
+def default_settle_sample() -> dict:
+    """settle_sample of the repository's catalogue (config/parameters.yaml), read once."""
+    return settle_sample(load_parameter_catalogue(DEFAULT_PARAMETERS_FILE))
 
 
 class NumericalFailure(RuntimeError):
@@ -156,15 +184,21 @@ def _flag(sample: dict, key: str) -> bool:
 
 
 def check_sample(sample: dict) -> None:
-    missing = [k for k in PHASE1 + PHASE3 if k not in sample]
+    missing = [k for k in BUCK_PARAMETERS + CRASH_PARAMETERS if k not in sample]
     if missing:
         raise KeyError(f"sample lacks parameter(s): {', '.join(missing)}")
 
 
-class _Model:
-    """All bodies of one sample in one pybullet world."""
+class SampleWorld:
+    """All bodies of one sample in one pybullet world (after resetSimulation).
 
-    def __init__(self, client, cfg: dict, sample: dict, motion: BuckMotion | None):
+    grip_sample: the sample whose steering wheel places the hands (the settle sample, so the
+    settled posture fits every sample); None = this sample's own wheel (the settling run).
+    """
+
+    def __init__(
+        self, client, cfg: dict, sample: dict, motion: BuckMotion | None, grip_sample=None
+    ):
         self.client = client
         self.cfg = cfg
         solver = cfg["solver"]
@@ -173,29 +207,25 @@ class _Model:
         configure_engine(client, solver)
         client.setGravity(0.0, 0.0, -cfg["buck_motion"]["gravity_mps2"])
         self.steering = Steering(client, cfg, sample)
-        nominal = Steering(client, cfg, SETTLE_SAMPLE) if sample is not SETTLE_SAMPLE else None
-        ref = nominal or self.steering
-        grips = ref.grip_points(cfg["occupant"]["hand_grip_clock_deg"])
-        if nominal is not None:  # only its grip geometry was needed
-            client.removeBody(nominal.body)
-        self.occupant = Occupant(client, cfg["occupant"], grips)
-        occ = self.occupant
-        segs = {s.name: s for s in occ.segments}
-        th = segs["thigh_left"]
-        knee_front = th.joint_world + th.axes[:, 2] * (
-            np.linalg.norm(segs["shank_left"].joint_world - th.joint_world) + th.shape["radius"]
-        )
-        head = segs["head"]
-        head_back = head.com_world - np.array([head.shape["radius"] - 0.01, 0.0, 0.0])
+        self.occupant = Occupant(client, cfg["occupant"], self._grips(grip_sample))
+        segs = {s.name: s for s in self.occupant.segments}
         intr = motion.ip_intrusion_m if motion is not None else 0.0
         flo = motion.floor_intrusion_m if motion is not None else 0.0
         self.beam = ip_beam(cfg["buck_motion"]["ip_intrusion_profile"], intr)
-        self.interior = Interior(
-            client, build_parts(cfg, sample, knee_front, head_back), self.beam, flo
-        )
+        parts = build_parts(cfg, sample, _knee_front(segs), _head_back(segs))
+        self.interior = Interior(client, parts, self.beam, flo)
         self._filter_collisions()
         self.grips = []
         self.pelvis_com_rest = segs["pelvis"].com_world
+
+    def _grips(self, grip_sample) -> tuple:
+        clock = self.cfg["occupant"]["hand_grip_clock_deg"]
+        if grip_sample is None:
+            return self.steering.grip_points(clock)
+        wheel = Steering(self.client, self.cfg, grip_sample)
+        grips = wheel.grip_points(clock)
+        self.client.removeBody(wheel.body)  # only its grip geometry was needed
+        return grips
 
     def _filter_collisions(self) -> None:
         c, occ, st = self.client, self.occupant, self.steering
@@ -236,24 +266,43 @@ class _Model:
         self.client.stepSimulation()
 
 
+def _knee_front(segs: dict) -> np.ndarray:
+    """Front of the left knee at rest (the knee bolster is placed a gap ahead of it)."""
+    th = segs["thigh_left"]
+    reach = np.linalg.norm(segs["shank_left"].joint_world - th.joint_world) + th.shape["radius"]
+    return th.joint_world + th.axes[:, 2] * reach
+
+
+def _head_back(segs: dict) -> np.ndarray:
+    """Back of the head at rest, 1 cm inside its sphere (the head rest is placed behind it)."""
+    head = segs["head"]
+    return head.com_world - np.array([head.shape["radius"] - 0.01, 0.0, 0.0])
+
+
 _SETTLE_CACHE: dict = {}
 
 
-def _config_key(cfg: dict) -> str:
+def _config_key(cfg: dict, settle: dict) -> str:
     relevant = {k: cfg[k] for k in ("solver", "interior", "steering", "occupant")}
+    relevant["settle_sample"] = settle
     return hashlib.sha1(json.dumps(relevant, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def settled_state(client, cfg: dict):
-    """Occupant state after settling under gravity (cached per configuration)."""
-    key = _config_key(cfg)
+def settled_state(client, cfg: dict, settle: dict | None = None):
+    """Occupant state after settling under gravity (cached per configuration).
+
+    settle: the Phase-1 values to settle with (settle_sample(catalogue)); None = those of the
+    repository's catalogue (default_settle_sample).
+    """
+    settle = default_settle_sample() if settle is None else settle
+    key = _config_key(cfg, settle)
     if key not in _SETTLE_CACHE:
-        model = _Model(client, cfg, SETTLE_SAMPLE, None)
-        model.attach_grips(cfg["steering"]["grip_force_n"])
-        n = int(round(cfg["solver"]["settle_time_s"] / model.dt))
+        world = SampleWorld(client, cfg, settle, None)
+        world.attach_grips(cfg["steering"]["grip_force_n"])
+        n = int(round(cfg["solver"]["settle_time_s"] / world.dt))
         for _ in range(n):
-            model.step_occupant_only()
-        _SETTLE_CACHE[key] = model.occupant.get_state()
+            world.step_occupant_only()
+        _SETTLE_CACHE[key] = world.occupant.get_state()
     return _SETTLE_CACHE[key]
 
 
@@ -265,21 +314,6 @@ def _peaks_template(sample_id: int) -> dict:
     return peaks
 
 
-def _contact_force(client, body_a: int, body_b: int):
-    """(total normal force N, force-weighted point, deepest penetration m) of a body pair."""
-    pts = client.getContactPoints(bodyA=body_a, bodyB=body_b)
-    if not pts:
-        return 0.0, np.zeros(3), 0.0, []
-    f = np.array([p[9] for p in pts])
-    pos = np.array([p[5] for p in pts])
-    normal = np.array([p[7] for p in pts])  # from B to A
-    links = [p[3] for p in pts]
-    depth = -min(p[8] for p in pts)
-    total = float(f.sum())
-    point = (f[:, None] * pos).sum(axis=0) / total if total > 0 else pos.mean(axis=0)
-    return total, point, depth, list(zip(links, f, normal))
-
-
 def run_sample(
     sample: dict,
     buck_config: dict,
@@ -289,25 +323,29 @@ def run_sample(
     stop_at_s: float | None = None,
     image_path=None,
     rib_cage=None,
+    settle: dict | None = None,
 ) -> SampleResult:
     """Simulate one sample.
 
-    with_pulse=False keeps the buck at rest (settling checks); stop_at_s ends the run early;
-    image_path renders a PNG of the scene at the last step (TinyRenderer, offscreen).
-    rib_cage (a stochbuck.ribcage.RibCage) turns the recorded thorax loads into the 24 peak rib
-    strains and the chest deflection; without it those columns stay NaN.
+    pulse_basis: the pulse basis object (stochbuck.pulse.load_pulse_basis of the study's
+    pulse.basis_file). with_pulse=False keeps the buck at rest (settling checks); stop_at_s ends
+    the run early; image_path renders a PNG of the scene at the last step (TinyRenderer,
+    offscreen). rib_cage (a stochbuck.ribcage.RibCage) turns the recorded thorax loads into the
+    24 peak rib strains and the chest deflection; without it those columns stay NaN. settle:
+    see settled_state.
     """
     start = time.perf_counter()
     sample = dict(sample)
     check_sample(sample)
-    sample_id = int(sample.get("sample", 0))
     own_client = client is None
     client = client or new_client()
-    peaks = _peaks_template(sample_id)
+    peaks = _peaks_template(int(sample.get("sample", 0)))
     try:
-        result = _simulate(
-            client, sample, buck_config, pulse_basis, with_pulse, stop_at_s, peaks, image_path
-        )
+        sim = Simulation(client, buck_config, sample, pulse_basis, with_pulse, stop_at_s, settle)
+        status = sim.run()
+        if image_path is not None:
+            sim.render(image_path)
+        result = sim.result(peaks, status)
     finally:
         if own_client:
             client.disconnect()
@@ -318,296 +356,381 @@ def run_sample(
     return result
 
 
-def _simulate(client, sample, cfg, basis, with_pulse, stop_at_s, peaks, image_path):
-    solver = cfg["solver"]
-    dt = float(solver["time_step_s"])
-    t_end = end_time_s(float(sample["duration_ms"]), solver)
-    if stop_at_s is not None:
-        t_end = min(t_end, stop_at_s)
-    motion = buck_motion(sample, basis, dt, t_end, with_pulse=with_pulse)
-    state = settled_state(client, cfg)
-    model = _Model(client, cfg, sample, motion)
-    occ, st, interior = model.occupant, model.steering, model.interior
-    occ.set_state(state)
-    model.attach_grips(cfg["steering"]["grip_force_n"])
-    # without a pulse there is no crash: nothing triggers the pretensioner or the airbag
-    airbag_on = _flag(sample, "airbag_enabled") and with_pulse
-    pretensioner_on = _flag(sample, "pretensioner_enabled") and with_pulse
-    t_trig = float(sample["airbag_trigger_ms"]) * MM
-    belt = Belt(
-        cfg,
-        sample,
-        model.pelvis_com_rest,
-        pretensioner_on,
-        _flag(sample, "limiter_enabled"),
-        t_trig,
-    )
-    airbag = Airbag(cfg, sample, airbag_on, dt)
-    sphere_spec = [
-        (occ.link(s["link"]), np.asarray(s["centre_mm"], float) * MM, s["radius_mm"] * MM)
-        for s in cfg["airbag"]["contact_spheres"]
-    ]
-    link_head, link_thorax = occ.link("head"), occ.link("thorax")
-    g = float(cfg["buck_motion"]["gravity_mps2"])
-    n_int = int(solver["interior_update_interval_steps"])
-    n_mon = int(solver["monitor_interval_steps"])
-    n_rec = max(1, int(round(solver["record_interval_s"] / dt)))
-    max_pen = solver["max_penetration_mm"] * MM
-    max_speed = float(solver["max_speed_mps"])
-    side_bodies = [interior.body(n) for n in Interior.SIDE_STRUCTURE]
-    bolster = interior.body("knee_bolster")
-    link_abdomen = occ.link("abdomen")
-    body_link = {"thorax": link_thorax, "abdomen": link_abdomen, "pelvis": -1}
-    belt_body_nodes = [(i, body_link[kind]) for i, kind in belt.body_nodes]
-    # belt points the rib cage feels: on the thorax, and on the abdomen at the lower ribs
-    cage_belt_links = (link_thorax, link_abdomen)
-    apply_force, world_frame = client.applyExternalForce, client.WORLD_FRAME
+class Simulation:
+    """One sample's run: the set-up here, then `run` steps through the pulse.
 
-    def sphere_states(ls, thorax_pose):
+    Every step: move the buck (yaw, inertial field, intrusion), apply the loads on the occupant
+    (joint torques, rim, belt, airbag, crushable pads) and step pybullet; every
+    monitor_interval_steps monitor the contacts and the numerical health; every
+    record_interval_s record the histories and the thorax loads the rib cage replays.
+    """
+
+    def __init__(self, client, cfg, sample, basis, with_pulse=True, stop_at_s=None, settle=None):
+        self.client, self.cfg, self.sample = client, cfg, sample
+        solver = cfg["solver"]
+        self.dt = float(solver["time_step_s"])
+        t_end = end_time_s(float(sample["duration_ms"]), solver)
+        if stop_at_s is not None:
+            t_end = min(t_end, stop_at_s)
+        self.motion = buck_motion(sample, basis, self.dt, t_end, with_pulse=with_pulse)
+        settle = default_settle_sample() if settle is None else settle
+        state = settled_state(client, cfg, settle)
+        self.world = SampleWorld(client, cfg, sample, self.motion, grip_sample=settle)
+        self.world.occupant.set_state(state)
+        self.world.attach_grips(cfg["steering"]["grip_force_n"])
+        self._build_restraints(with_pulse)
+        self._read_solver_settings(solver)
+        self._find_links()
+        self.frame = YawFrame(np.asarray(cfg["buck_motion"]["yaw_axis_mm"], float) * MM)
+        self._build_side_pads()
+        self._fit_belt()
+        self._reset_monitors()
+
+    # ---- set-up ----
+    def _build_restraints(self, with_pulse: bool) -> None:
+        sample = self.sample
+        # without a pulse there is no crash: nothing triggers the pretensioner or the airbag
+        airbag_on = _flag(sample, "airbag_enabled") and with_pulse
+        pretensioner_on = _flag(sample, "pretensioner_enabled") and with_pulse
+        t_trigger = float(sample["airbag_trigger_ms"]) * MS
+        limiter_on = _flag(sample, "limiter_enabled")
+        rest = self.world.pelvis_com_rest
+        self.belt = Belt(self.cfg, sample, rest, pretensioner_on, limiter_on, t_trigger)
+        self.airbag = Airbag(self.cfg, sample, airbag_on, self.dt)
+
+    def _read_solver_settings(self, solver: dict) -> None:
+        self.n_interior = int(solver["interior_update_interval_steps"])
+        self.n_monitor = int(solver["monitor_interval_steps"])
+        self.n_record = max(1, int(round(solver["record_interval_s"] / self.dt)))
+        self.max_penetration_m = solver["max_penetration_mm"] * MM
+        self.max_speed = float(solver["max_speed_mps"])
+        self.gravity = self.motion.gravity_history(float(self.cfg["buck_motion"]["gravity_mps2"]))
+
+    def _find_links(self) -> None:
+        occ, interior = self.world.occupant, self.world.interior
+        self.sphere_spec = [
+            (occ.link(s["link"]), np.asarray(s["centre_mm"], float) * MM, s["radius_mm"] * MM)
+            for s in self.cfg["airbag"]["contact_spheres"]
+        ]
+        self.link_head, self.link_thorax = occ.link("head"), occ.link("thorax")
+        self.link_abdomen = occ.link("abdomen")
+        self.arm_links = [occ.link("upper_arm_left"), occ.link("upper_arm_right")]
+        self.side_bodies = [interior.body(n) for n in Interior.SIDE_STRUCTURE]
+        self.bolster = interior.body("knee_bolster")
+        body_link = {"thorax": self.link_thorax, "abdomen": self.link_abdomen, "pelvis": -1}
+        self.belt_body_nodes = [(i, body_link[kind]) for i, kind in self.belt.body_nodes]
+        # belt points the rib cage feels: on the thorax, and on the abdomen at the lower ribs
+        self.cage_belt_links = (self.link_thorax, self.link_abdomen)
+
+    def _build_side_pads(self) -> None:
+        """Crushable door trim / arm rest: an explicit crush law on the torso links (padding.py)."""
+        interior = self.world.interior
+        crush_parts = [interior.by_name[n] for n in Interior.SIDE_STRUCTURE]
+        crush_parts = [p for p in crush_parts if p.crush is not None]
+        # a door load on the upper arm presses the arm against the lateral chest wall: this
+        # share of it loads the chest (mechanism II) as well as the shoulder
+        arm_share = float(self.cfg["interior"].get("arm_to_chest_share", 0.0))
+        if not 0.0 <= arm_share <= 1.0:
+            raise ValueError(
+                f"buck config: interior.arm_to_chest_share must be in [0, 1], got {arm_share}"
+            )
+        self.chest_share = {self.link_abdomen: 1.0, self.link_thorax: 1.0}
+        self.chest_share |= {a: arm_share for a in self.arm_links}
+        self.pads, self.pad_slots = None, []
+        if crush_parts:
+            self.pads = SidePads(
+                self.client,
+                self.world.occupant.body,
+                [(p.name, p.body, p.crush, p.friction) for p in crush_parts],
+                [-1, self.link_abdomen, self.link_thorax, *self.arm_links],
+                self.chest_share,
+                self.frame.axis[:2],
+            )
+            self.pad_slots = [self.side_bodies.index(p.body) for p in crush_parts]
+
+    def _fit_belt(self) -> None:
+        """The links whose state each step reads, then the belt snug on the settled occupant."""
+        # the abdomen's state only when a belt point or a crushable pad needs it (one more
+        # query); the pads also need the upper arms'
+        need_abdomen = self.belt.on_abdomen or self.pads is not None
+        self.state_links = [self.link_thorax, self.link_head]
+        self.state_links += [self.link_abdomen] if need_abdomen else []
+        self.state_links += self.arm_links if self.pads is not None else []
+        self._read_occupant()
+        self.belt.fit(self._belt_nodes())
+        self.head0 = np.asarray(self.ls[1][0])
+        self.pelvis0, self.thorax0 = self.pelvis_pose[0].copy(), self.thorax_pose[0].copy()
+
+    def _reset_monitors(self) -> None:
+        self.rec = {k: [] for k in HISTORY_KEYS}
+        self.thorax_hist = ThoraxLoadHistory()
+        self.side_force = self.knee_force = 0.0
+        self.side_f = np.zeros(len(self.side_bodies))
+        self.side_pts = np.zeros((len(self.side_bodies), 3))
+        self.rim_force, self.rim_point = np.zeros(3), np.zeros(3)
+        self.first_side = np.nan
+        self.q_col = 0.0
+
+    # ---- the step loop ----
+    def run(self) -> str:
+        """Step through the pulse; the run's status ("ok" or what ended it)."""
+        try:
+            for k in range(self.motion.n_steps):
+                self.step(k)
+        except NumericalFailure as err:
+            return str(err)
+        except (FloatingPointError, ValueError, np.linalg.LinAlgError) as err:
+            return f"numerical error: {err}"
+        return "ok"
+
+    def step(self, k: int) -> None:
+        t = k * self.dt
+        self._move_buck(k)
+        self._apply_loads(k, t)
+        self.client.stepSimulation()
+        if k % self.n_monitor == 0:
+            self._monitor(t)
+        if k % self.n_record == 0:
+            self._record(t)
+
+    def _move_buck(self, k: int) -> None:
+        motion, interior = self.motion, self.world.interior
+        self.yaw = motion.yaw_rad[k]
+        self.frame.set_yaw(self.yaw)
+        self.client.setGravity(*self.gravity[k])
+        if k % self.n_interior == 0 and (interior.has_intrusion or self.yaw != 0.0 or k == 0):
+            frac = motion.crush_fraction[k]
+            interior.update(self.frame, motion.yaw_rate_radps[k], frac)
+            self.world.steering.update_base(self.frame, frac * self.world.beam[0](0.0))
+
+    # ---- loads (every step) ----
+    def _apply_loads(self, k: int, t: float) -> None:
+        self.world.occupant.apply_joint_torques()
+        self.q_col, _ = self.world.steering.apply_rim_torque()
+        self._read_occupant()
+        self._apply_belt(t)
+        self._apply_airbag(t)
+        if self.pads is not None:
+            self._apply_pads(k)
+
+    def _read_occupant(self) -> None:
+        """This step's link states (velocities too) and the thorax, pelvis and abdomen poses."""
+        c, body = self.client, self.world.occupant.body
+        ls = c.getLinkStates(body, self.state_links, computeLinkVelocity=1)
+        pos, orn = c.getBasePositionAndOrientation(body)
+        self.ls = ls
+        self.pelvis_pose = (np.asarray(pos), matrix_from_quat(orn))
+        self.thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
+        on_abdomen = self.belt.on_abdomen
+        self.abdomen_pose = (
+            (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1])) if on_abdomen else None
+        )
+
+    def _belt_nodes(self) -> np.ndarray:
+        return self.belt.node_positions(
+            self.frame, self.thorax_pose, self.pelvis_pose, self.abdomen_pose
+        )
+
+    def _apply_belt(self, t: float) -> None:
+        self.nodes = self._belt_nodes()
+        self.forces = self.belt.step(t, self.dt, self.nodes)
+        node_list, body = self.nodes.tolist(), self.world.occupant.body
+        apply, world_frame = self.client.applyExternalForce, self.client.WORLD_FRAME
+        for i, link in self.belt_body_nodes:
+            apply(body, link, self.forces[i], node_list[i], world_frame)
+
+    def _apply_airbag(self, t: float) -> None:
+        hub, self.st_rot, hub_vel = self.world.steering.hub_state()
+        self.axis = self.st_rot[:, 2]
+        self.spheres = []
+        if self.airbag.unfolded(t) > 0.0:  # before the trigger the bag has no face to touch
+            self._airbag_contact(t, hub, hub_vel)
+        else:
+            self.bag_forces, self.bag_total = [[0.0, 0.0, 0.0]] * len(self.sphere_spec), 0.0
+
+    def _airbag_contact(self, t: float, hub, hub_vel) -> None:
+        axis, occ_body, st_body = self.axis, self.world.occupant.body, self.world.steering.body
+        apply, world_frame = self.client.applyExternalForce, self.client.WORLD_FRAME
+        self.spheres = self._sphere_states()
+        self.bag_forces, self.bag_total = self.airbag.contact(t, hub, axis, hub_vel, self.spheres)
+        hub_list = hub.tolist()
+        for (link, _, radius), (c, _, _), f in zip(self.sphere_spec, self.spheres, self.bag_forces):
+            if f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0:
+                apply(occ_body, link, f, (c - radius * axis).tolist(), world_frame)
+                apply(st_body, 1, [-f[0], -f[1], -f[2]], hub_list, world_frame)
+
+    def _sphere_states(self) -> list:
         """(centre, velocity, radius) of each airbag contact sphere in the simulation frame."""
+        ls, link_thorax = self.ls, self.link_thorax
         out = []
-        for link, centre, radius in sphere_spec:
+        for link, centre, radius in self.sphere_spec:
             state = ls[0] if link == link_thorax else ls[1]
-            r_l = thorax_pose[1] if link == link_thorax else matrix_from_quat(state[1])
+            r_l = self.thorax_pose[1] if link == link_thorax else matrix_from_quat(state[1])
             offset = r_l @ centre
             c = np.asarray(state[0]) + offset
             v = np.asarray(state[6]) + cross(state[7], offset)
             out.append((c, v, radius))
         return out
 
-    axis_mm = cfg["buck_motion"]["yaw_axis_mm"]
-    frame = YawFrame(np.asarray(axis_mm, float) * MM)
-    # crushable door trim / arm rest: an explicit crush law on the torso links (padding.py)
-    crush_parts = [interior.by_name[n] for n in Interior.SIDE_STRUCTURE]
-    crush_parts = [p for p in crush_parts if p.crush is not None]
-    # a door load on the upper arm presses the arm against the lateral chest wall: this share
-    # of it loads the chest (mechanism II) as well as the shoulder
-    arm_share = float(cfg["interior"].get("arm_to_chest_share", 0.0))
-    if not 0.0 <= arm_share <= 1.0:
-        raise ValueError(
-            f"buck config: interior.arm_to_chest_share must be in [0, 1], got {arm_share}"
+    def _apply_pads(self, k: int) -> None:
+        ls = self.ls
+        lin_p, ang_p = self.client.getBaseVelocity(self.world.occupant.body)
+        kin = {
+            -1: (self.pelvis_pose[0], np.asarray(lin_p), np.asarray(ang_p)),
+            self.link_abdomen: (np.asarray(ls[2][0]), np.asarray(ls[2][6]), np.asarray(ls[2][7])),
+            self.link_thorax: (self.thorax_pose[0], np.asarray(ls[0][6]), np.asarray(ls[0][7])),
+        }
+        for link, state in zip(self.arm_links, ls[3:5]):
+            kin[link] = (np.asarray(state[0]), np.asarray(state[6]), np.asarray(state[7]))
+        self.pads.step(self.motion.yaw_rate_radps[k], kin)
+
+    # ---- monitoring (every monitor_interval_steps) ----
+    def _monitor(self, t: float) -> None:
+        depth = self._read_contacts()
+        if self.pads is not None:  # torso on the crushable pads: forces applied this step
+            depth = max(depth, self._add_pad_loads())
+        self.side_pts /= np.maximum(self.side_f, 1e-12)[:, None]
+        if self.side_force > 0.0 and not np.isfinite(self.first_side):
+            self.first_side = t
+        self._check_health(depth)
+
+    def _read_contacts(self) -> float:
+        """Knee, side-structure and rim loads from one contact query for the whole occupant,
+        grouped by the other body; returns the deepest penetration (m)."""
+        side_bodies, chest_share, st_body = (
+            self.side_bodies,
+            self.chest_share,
+            self.world.steering.body,
         )
-    arm_links = [occ.link("upper_arm_left"), occ.link("upper_arm_right")]
-    chest_share = {link_abdomen: 1.0, link_thorax: 1.0} | {a: arm_share for a in arm_links}
-    pads = None
-    if crush_parts:
-        pads = SidePads(
-            client,
-            occ.body,
-            [(p.name, p.body, p.crush, p.friction) for p in crush_parts],
-            [-1, link_abdomen, link_thorax, *arm_links],
-            chest_share,
-            frame.axis[:2],
-        )
-        pad_slots = [side_bodies.index(p.body) for p in crush_parts]
-    # the abdomen's state only when a belt point or a crushable pad needs it (one more query);
-    # the pads also need the upper arms'
-    need_abdomen = belt.on_abdomen or pads is not None
-    state_links = [link_thorax, link_head] + ([link_abdomen] if need_abdomen else [])
-    state_links += arm_links if pads is not None else []
+        side_force, depth = 0.0, 0.0
+        # per side part (door, arm rest): a door-plus-arm-rest centre of pressure would put the
+        # load between the two parts, where neither touches the chest
+        side_f, side_pts = np.zeros(len(side_bodies)), np.zeros((len(side_bodies), 3))
+        knee_force, rim_n, rim_point = 0.0, 0.0, np.zeros(3)
+        for pt in self.client.getContactPoints(bodyA=self.world.occupant.body):
+            other, link, f = pt[2], pt[3], pt[9]
+            if other == self.bolster:
+                knee_force += f
+                continue
+            depth = max(depth, -pt[8])
+            if other in side_bodies:
+                # mechanism II: the torso striking door / arm rest (the upper arms by their
+                # share pressed onto the chest, forearms excluded)
+                share = chest_share.get(link, 0.0) if f > 0.0 else 0.0
+                if share > 0.0:
+                    j = side_bodies.index(other)
+                    side_pts[j] += np.asarray(pt[5]) * share * f
+                    side_f[j] += share * f
+                    side_force += share * f
+            elif other == st_body and f > 0.0:
+                rim_point = (rim_point * rim_n + np.asarray(pt[5]) * f) / (rim_n + f)
+                rim_n += f
+        self.side_force, self.side_f, self.side_pts = side_force, side_f, side_pts
+        self.knee_force, self.rim_point, self.rim_force = knee_force, rim_point, rim_n * self.axis
+        return depth
 
-    def thorax_and_pelvis():
-        ls = client.getLinkStates(occ.body, state_links, computeLinkVelocity=1)
-        pos, orn = client.getBasePositionAndOrientation(occ.body)
-        return ls, (np.asarray(pos), matrix_from_quat(orn))
+    def _add_pad_loads(self) -> float:
+        """The crushable pads' chest loads added per side part; returns their deepest crush."""
+        pads = self.pads
+        for slot, f, p in zip(self.pad_slots, pads.force_by_part, pads.point_by_part):
+            self.side_pts[slot] += p * f
+            self.side_f[slot] += f
+            self.side_force += f
+        return pads.deepest_m
 
-    def abdomen_pose_of(ls):
-        return (np.asarray(ls[2][0]), matrix_from_quat(ls[2][1])) if belt.on_abdomen else None
+    def _check_health(self, depth: float) -> None:
+        if depth > self.max_penetration_m:
+            raise NumericalFailure(f"deep penetration ({depth / MM:.0f} mm)")
+        lin, _ = self.client.getBaseVelocity(self.world.occupant.body)
+        ls = self.ls
+        speeds = [np.linalg.norm(lin), np.linalg.norm(ls[0][6]), np.linalg.norm(ls[1][6])]
+        if not np.all(np.isfinite(speeds)) or not np.all(np.isfinite(self.nodes)):
+            raise NumericalFailure("non-finite state")
+        if max(speeds) > self.max_speed:
+            raise NumericalFailure(f"blow-up (link speed {max(speeds):.0f} m/s)")
 
-    ls, pelvis_pose = thorax_and_pelvis()
-    thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
-    abdomen_pose = abdomen_pose_of(ls)
-    belt.fit(belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose))
-    head0, pelvis0, thorax0 = np.asarray(ls[1][0]), pelvis_pose[0].copy(), thorax_pose[0].copy()
+    # ---- recording (every record_interval_s) ----
+    def _record(self, t: float) -> None:
+        belt_pts, belt_f = self._chest_belt_loads()
+        bag_pts, bag_f = self._chest_airbag_loads()
+        chest_total = np.sum(belt_f, axis=0) + np.sum(bag_f, axis=0)
+        self._record_histories(t, float(np.linalg.norm(chest_total)))
+        to_buck, rz_t = self.frame.to_buck, self.frame.rz.T
+        loads = {
+            "belt": ([to_buck(p) for p in belt_pts], [rz_t @ f for f in belt_f]),
+            "airbag": ([to_buck(p) for p in bag_pts], [rz_t @ f for f in bag_f]),
+            "side_structure": (
+                [to_buck(p) for p in self.side_pts],
+                [np.array([0.0, -f, 0.0]) for f in self.side_f],
+            ),
+            "steering_rim": self._rim_line_loads(),
+        }
+        q_th = quat_from_matrix(rz_t @ self.thorax_pose[1])
+        self.thorax_hist.append(t, to_buck(self.thorax_pose[0]), q_th, loads)
 
-    rec = {
-        k: []
-        for k in (
-            "t_s",
-            "head_m",
-            "thorax_m",
-            "pelvis_m",
-            "shoulder_belt_n",
-            "lap_belt_n",
-            "retractor_n",
-            "payout_m",
-            "airbag_n",
-            "airbag_pressure_pa",
-            "side_structure_n",
-            "knee_n",
-            "yaw_rad",
-            "column_stroke_m",
-            "chest_load_n",
-        )
-    }
-    thorax_hist = ThoraxLoadHistory()
-    side_force = knee_force = 0.0
-    side_f = np.zeros(len(side_bodies))
-    side_pts = np.zeros((len(side_bodies), 3))
-    rim_force = np.zeros(3)
-    rim_point = np.zeros(3)
-    first_side = np.nan
-    q_col = 0.0
-    status = "ok"
-    last_loads = None
-    n_steps = motion.n_steps
-    gravity = motion.gravity_history(g)
-    try:
-        for k in range(n_steps):
-            t = k * dt
-            yaw = motion.yaw_rad[k]
-            frame.set_yaw(yaw)
-            client.setGravity(*gravity[k])
-            if k % n_int == 0 and (interior.has_intrusion or motion.yaw_rad[k] != 0.0 or k == 0):
-                frac = motion.crush_fraction[k]
-                interior.update(frame, motion.yaw_rate_radps[k], frac)
-                st.update_base(frame, frac * model.beam[0](0.0))
-            occ.apply_joint_torques()
-            q_col, _ = st.apply_rim_torque()
-            ls, pelvis_pose = thorax_and_pelvis()
-            thorax_pose = (np.asarray(ls[0][0]), matrix_from_quat(ls[0][1]))
-            abdomen_pose = abdomen_pose_of(ls)
-            nodes = belt.node_positions(frame, thorax_pose, pelvis_pose, abdomen_pose)
-            forces = belt.step(t, dt, nodes)
-            node_list = nodes.tolist()
-            for i, link in belt_body_nodes:
-                apply_force(occ.body, link, forces[i], node_list[i], world_frame)
-            hub, st_rot, hub_vel = st.hub_state()
-            axis = st_rot[:, 2]
-            bag_on = airbag.unfolded(t) > 0.0
-            spheres = []
-            if bag_on:  # before the trigger the bag has no face to touch
-                spheres = sphere_states(ls, thorax_pose)
-                bag_forces, bag_total = airbag.contact(t, hub, axis, hub_vel, spheres)
-                hub_list = hub.tolist()
-                for (link, _, radius), (c, _, _), f in zip(sphere_spec, spheres, bag_forces):
-                    if f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0:
-                        point = (c - radius * axis).tolist()
-                        apply_force(occ.body, link, f, point, world_frame)
-                        apply_force(st.body, 1, [-f[0], -f[1], -f[2]], hub_list, world_frame)
-            else:
-                bag_forces, bag_total = [[0.0, 0.0, 0.0]] * len(sphere_spec), 0.0
-            if pads is not None:
-                lin_p, ang_p = client.getBaseVelocity(occ.body)
-                kin = {
-                    -1: (pelvis_pose[0], np.asarray(lin_p), np.asarray(ang_p)),
-                    link_abdomen: (
-                        np.asarray(ls[2][0]),
-                        np.asarray(ls[2][6]),
-                        np.asarray(ls[2][7]),
-                    ),
-                    link_thorax: (thorax_pose[0], np.asarray(ls[0][6]), np.asarray(ls[0][7])),
-                }
-                for link, state in zip(arm_links, ls[3:5]):
-                    kin[link] = (np.asarray(state[0]), np.asarray(state[6]), np.asarray(state[7]))
-                pads.step(motion.yaw_rate_radps[k], kin)
-            client.stepSimulation()
+    def _chest_belt_loads(self) -> tuple[list, list]:
+        """(points, forces) of the belt nodes on the links the rib cage feels."""
+        nodes = [(i, link) for i, link in self.belt_body_nodes if link in self.cage_belt_links]
+        return [self.nodes[i] for i, _ in nodes], [np.asarray(self.forces[i]) for i, _ in nodes]
 
-            if k % n_mon == 0:
-                # one contact query for the whole occupant, grouped by the other body
-                side_force, depth = 0.0, 0.0
-                # per side part (door, arm rest): a door-plus-arm-rest centre of pressure would
-                # put the load between the two parts, where neither touches the chest
-                side_f = np.zeros(len(side_bodies))
-                side_pts = np.zeros((len(side_bodies), 3))
-                knee_force, rim_n, rim_point = 0.0, 0.0, np.zeros(3)
-                for pt in client.getContactPoints(bodyA=occ.body):
-                    other, link, f = pt[2], pt[3], pt[9]
-                    if other == bolster:
-                        knee_force += f
-                        continue
-                    depth = max(depth, -pt[8])
-                    if other in side_bodies:
-                        # mechanism II: the torso striking door / arm rest (the upper arms by
-                        # their share pressed onto the chest, forearms excluded)
-                        share = chest_share.get(link, 0.0) if f > 0.0 else 0.0
-                        if share > 0.0:
-                            j = side_bodies.index(other)
-                            side_pts[j] += np.asarray(pt[5]) * share * f
-                            side_f[j] += share * f
-                            side_force += share * f
-                    elif other == st.body and f > 0.0:
-                        rim_point = (rim_point * rim_n + np.asarray(pt[5]) * f) / (rim_n + f)
-                        rim_n += f
-                rim_force = rim_n * axis
-                if pads is not None:  # torso on the crushable pads: forces applied this step
-                    for slot, f, p in zip(pad_slots, pads.force_by_part, pads.point_by_part):
-                        side_pts[slot] += p * f
-                        side_f[slot] += f
-                        side_force += f
-                    depth = max(depth, pads.deepest_m)
-                side_pts /= np.maximum(side_f, 1e-12)[:, None]
-                if side_force > 0.0 and not np.isfinite(first_side):
-                    first_side = t
-                if depth > max_pen:
-                    raise NumericalFailure(f"deep penetration ({depth / MM:.0f} mm)")
-                lin, _ = client.getBaseVelocity(occ.body)
-                speeds = [np.linalg.norm(lin), np.linalg.norm(ls[0][6]), np.linalg.norm(ls[1][6])]
-                if not np.all(np.isfinite(speeds)) or not np.all(np.isfinite(nodes)):
-                    raise NumericalFailure("non-finite state")
-                if max(speeds) > max_speed:
-                    raise NumericalFailure(f"blow-up (link speed {max(speeds):.0f} m/s)")
+    def _chest_airbag_loads(self) -> tuple[list, list]:
+        """(points, forces) of the airbag on the thorax spheres, at their faces."""
+        spheres = self.spheres or self._sphere_states()
+        points, forces = [], []
+        for (link, _, radius), sphere, f in zip(self.sphere_spec, spheres, self.bag_forces):
+            if link == self.link_thorax:
+                points.append(sphere[0] - radius * self.axis)
+                forces.append(np.asarray(f))
+        return points, forces
 
-            if k % n_rec == 0:
-                belt_pts = [nodes[i] for i, link in belt_body_nodes if link in cage_belt_links]
-                belt_f = [
-                    np.asarray(forces[i]) for i, link in belt_body_nodes if link in cage_belt_links
-                ]
-                bag_pts, bag_f = [], []
-                spheres = spheres or sphere_states(ls, thorax_pose)
-                for (link, _, radius), sphere, f in zip(sphere_spec, spheres, bag_forces):
-                    if link == link_thorax:
-                        bag_pts.append(sphere[0] - radius * axis)
-                        bag_f.append(np.asarray(f))
-                rz_t = frame.rz.T
-                to_buck = frame.to_buck
-                chest_total = np.sum(belt_f, axis=0) + np.sum(bag_f, axis=0)
-                rec["t_s"].append(t)
-                rec["head_m"].append(to_buck(ls[1][0]))
-                rec["thorax_m"].append(to_buck(thorax_pose[0]))
-                rec["pelvis_m"].append(to_buck(pelvis_pose[0]))
-                rec["shoulder_belt_n"].append(belt.shoulder_force_n)
-                rec["lap_belt_n"].append(belt.lap_force_n)
-                rec["retractor_n"].append(belt.retractor_force_n)
-                rec["payout_m"].append(belt.payout - belt.payout_min)
-                rec["airbag_n"].append(bag_total)
-                rec["airbag_pressure_pa"].append(airbag.gauge_pressure_pa)
-                rec["side_structure_n"].append(side_force)
-                rec["knee_n"].append(knee_force)
-                rec["yaw_rad"].append(yaw)
-                rec["column_stroke_m"].append(-q_col)
-                rec["chest_load_n"].append(float(np.linalg.norm(chest_total)))
-                q_th = quat_from_matrix(rz_t @ thorax_pose[1])
-                last_loads = {
-                    "belt": ([to_buck(p) for p in belt_pts], [rz_t @ f for f in belt_f]),
-                    "airbag": ([to_buck(p) for p in bag_pts], [rz_t @ f for f in bag_f]),
-                    "side_structure": (
-                        [to_buck(p) for p in side_pts],
-                        [np.array([0.0, -f, 0.0]) for f in side_f],
-                    ),
-                    # the rim is a line, not a point: its resultant is spread along the
-                    # rim's lateral axis (a point load of up to 10 kN would punch the cage)
-                    "steering_rim": (
-                        [to_buck(rim_point + o * st_rot[:, 1]) for o in RIM_LINE_OFFSETS_M],
-                        [rz_t @ rim_force / len(RIM_LINE_OFFSETS_M)] * len(RIM_LINE_OFFSETS_M),
-                    ),
-                }
-                thorax_hist.append(t, to_buck(thorax_pose[0]), q_th, last_loads)
-    except NumericalFailure as err:
-        status = str(err)
-    except (FloatingPointError, ValueError, np.linalg.LinAlgError) as err:
-        status = f"numerical error: {err}"
+    def _rim_line_loads(self) -> tuple[list, list]:
+        """The rim is a line, not a point: its resultant spread along the rim's lateral axis (a
+        point load of up to 10 kN would punch the cage)."""
+        to_buck, rz_t, lateral = self.frame.to_buck, self.frame.rz.T, self.st_rot[:, 1]
+        n = len(RIM_LINE_OFFSETS_M)
+        points = [to_buck(self.rim_point + o * lateral) for o in RIM_LINE_OFFSETS_M]
+        return points, [rz_t @ self.rim_force / n] * n
 
-    if image_path is not None:
+    def _record_histories(self, t: float, chest_load_n: float) -> None:
+        belt, to_buck = self.belt, self.frame.to_buck
+        values = {
+            "t_s": t,
+            "head_m": to_buck(self.ls[1][0]),
+            "thorax_m": to_buck(self.thorax_pose[0]),
+            "pelvis_m": to_buck(self.pelvis_pose[0]),
+            "shoulder_belt_n": belt.shoulder_force_n,
+            "lap_belt_n": belt.lap_force_n,
+            "retractor_n": belt.retractor_force_n,
+            "payout_m": belt.payout - belt.payout_min,
+            "airbag_n": self.bag_total,
+            "airbag_pressure_pa": self.airbag.gauge_pressure_pa,
+            "side_structure_n": self.side_force,
+            "knee_n": self.knee_force,
+            "yaw_rad": self.yaw,
+            "column_stroke_m": -self.q_col,
+            "chest_load_n": chest_load_n,
+        }
+        for key, value in values.items():
+            self.rec[key].append(value)
+
+    # ---- results ----
+    def render(self, image_path) -> None:
+        """PNG of the scene at its current state (TinyRenderer, offscreen)."""
         from .render import draw_scene, snapshot
 
-        draw_scene(client, model, belt, airbag, frame, n_steps * dt)
-        snapshot(client, image_path)
-    hist = {k: np.asarray(v) for k, v in rec.items()}
-    if hist["t_s"].size:
-        _fill_peaks(peaks, hist, head0, thorax0, pelvis0, airbag.first_contact_s, first_side)
-    peaks["status"] = status
-    return SampleResult(int(peaks["sample"]), status, peaks, hist, thorax_hist)
+        t_s = self.motion.n_steps * self.dt
+        draw_scene(self.client, self.world, self.belt, self.airbag, self.frame, t_s)
+        snapshot(self.client, image_path)
+
+    def result(self, peaks: dict, status: str) -> SampleResult:
+        hist = {k: np.asarray(v) for k, v in self.rec.items()}
+        if hist["t_s"].size:
+            bag_contact_s = self.airbag.first_contact_s
+            _fill_peaks(
+                peaks, hist, self.head0, self.thorax0, self.pelvis0, bag_contact_s, self.first_side
+            )
+        peaks["status"] = status
+        return SampleResult(int(peaks["sample"]), status, peaks, hist, self.thorax_hist)
 
 
 def _fill_peaks(peaks, hist, head0, thorax0, pelvis0, bag_contact_s, side_contact_s) -> None:
@@ -626,9 +749,9 @@ def _fill_peaks(peaks, hist, head0, thorax0, pelvis0, bag_contact_s, side_contac
     peaks["column_stroke_mm"] = float(hist["column_stroke_m"].max()) / MM
     peaks["side_structure_force_kn"] = float(hist["side_structure_n"].max()) / KN
     peaks["side_structure_contact"] = bool(np.isfinite(side_contact_s))
-    peaks["side_structure_contact_ms"] = side_contact_s / MM
-    peaks["airbag_contact_ms"] = bag_contact_s / MM
-    peaks["peak_chest_load_ms"] = float(hist["t_s"][int(np.argmax(hist["chest_load_n"]))]) / MM
+    peaks["side_structure_contact_ms"] = side_contact_s / MS
+    peaks["airbag_contact_ms"] = bag_contact_s / MS
+    peaks["peak_chest_load_ms"] = float(hist["t_s"][int(np.argmax(hist["chest_load_n"]))]) / MS
 
 
 def _fill_rib_strains(result: SampleResult, rib_cage) -> None:
@@ -645,8 +768,11 @@ def _fill_rib_strains(result: SampleResult, rib_cage) -> None:
     result.peaks["chest_deflection_mm"] = float(replay.chest_deflection_mm)
 
 
-def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis, rib_cage=None) -> pd.DataFrame:
-    """One row per sample (PEAK_COLUMNS), reusing one DIRECT client for the whole batch."""
+def run_batch(
+    samples: pd.DataFrame, buck_config: dict, pulse_basis, rib_cage=None, settle=None
+) -> pd.DataFrame:
+    """One row per sample (PEAK_COLUMNS), reusing one DIRECT client for the whole batch
+    (settle: see settled_state)."""
     records = samples.to_dict("records")
     for rec in records:
         check_sample(rec)
@@ -656,7 +782,9 @@ def run_batch(samples: pd.DataFrame, buck_config: dict, pulse_basis, rib_cage=No
         for i, rec in enumerate(records):
             rec.setdefault("sample", i)
             try:
-                result = run_sample(rec, buck_config, pulse_basis, client=client, rib_cage=rib_cage)
+                result = run_sample(
+                    rec, buck_config, pulse_basis, client=client, rib_cage=rib_cage, settle=settle
+                )
                 rows.append(result.peaks)
             except (NumericalFailure, FloatingPointError, ValueError, np.linalg.LinAlgError) as err:
                 peaks = _peaks_template(int(rec["sample"]))

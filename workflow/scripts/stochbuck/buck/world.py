@@ -38,8 +38,8 @@ MM = 1.0e-3  # metres per millimetre
 MS = 1.0e-3  # seconds per millisecond
 KN = 1.0e3  # newtons per kilonewton
 
+# The pulse basis is not part of the buck config: callers pass it (config.yaml pulse.basis_file).
 REQUIRED_SECTIONS = (
-    "pulse_basis_file",
     "solver",
     "buck_motion",
     "interior",
