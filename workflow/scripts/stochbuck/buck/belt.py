@@ -40,11 +40,23 @@ class Belt:
         self.tau = float(bc["webbing_damping_time_s"])
         self.spool_extra = bc["spool_webbing_mm"] * MM
         self.comfort = float(bc["comfort_tension_n"])
+        self._route(bc, pelvis_com_rest)
+        mu_body = float(sample["belt_friction"])
+        mu = [mu_body] * (len(self.kinds) - 2)
+        mu[0] = float(bc["d_ring_friction"])
+        mu[self.i_buckle - 1] = float(sample["buckle_friction"])
+        self.mu = mu  # slip node j+1 between segments j and j+1
+        self._spool_laws(bc, sample, pretensioner, limiter, t_trigger_s)
+        self.u = None
+        self.strain_prev = None
+        self.tension = [0.0] * self.n_seg
+
+    def _route(self, bc: dict, pelvis_com_rest: np.ndarray) -> None:
+        """Node list: (kind, point), body points in the link's CoM frame; segment indices."""
         fixed = {
             k: np.asarray(bc[k], float) * MM
             for k in ("retractor_mm", "d_ring_mm", "buckle_mm", "outboard_anchor_mm")
         }
-        # node list: (kind, point) -- body points in the link's CoM frame
         nodes = [(FIXED, fixed["retractor_mm"]), (FIXED, fixed["d_ring_mm"])]
         for pt in bc["shoulder_points"]:
             if pt["link"] not in (THORAX, ABDOMEN):
@@ -71,11 +83,9 @@ class Belt:
         self.i_buckle = self.kinds.index(FIXED, 2)
         self.i_shoulder = 1  # segment D-ring -> first shoulder point (upper shoulder belt)
         self.i_lap = self.n_seg - 1  # segment last lap point -> outboard anchor
-        mu_body = float(sample["belt_friction"])
-        mu = [mu_body] * (len(nodes) - 2)
-        mu[0] = float(bc["d_ring_friction"])
-        mu[self.i_buckle - 1] = float(sample["buckle_friction"])
-        self.mu = mu  # slip node j+1 between segments j and j+1
+
+    def _spool_laws(self, bc, sample, pretensioner: bool, limiter: bool, t_trigger_s: float):
+        """Pretensioner, load limiter and locked-spool settings, and the spool's state."""
         self.pretensioner = pretensioner
         self.limiter = limiter
         self.f_pre = float(sample["belt_pretensioner_kn"]) * KN
@@ -87,12 +97,9 @@ class Belt:
         self.lim_f = np.asarray(bc["limiter_curve_force"], float)
         self.k_lock = bc["locked_spool_stiffness_kn_per_m"] * KN
         self.t_trigger = t_trigger_s
-        self.u = None
-        self.strain_prev = None
         self.payout = 0.0
         self.payout_min = 0.0
         self.reeled = 0.0
-        self.tension = [0.0] * self.n_seg
         self.locked = False
 
     # ---- geometry ----
@@ -166,7 +173,17 @@ class Belt:
         Plain floats instead of numpy: ~10 segments per step, where numpy's per-call overhead
         would cost more than the arithmetic.
         """
-        pts = nodes.tolist()
+        length, unit = self._segments(nodes.tolist())
+        length[0] += self.spool_extra
+        u, ea = self.u, self.ea
+        s0 = length[0] - u[0]
+        self._spool(t, ea * s0 / u[0] if s0 > 0.0 else 0.0, ea / u[0])
+        self._slip(length, self._capstan_factors(unit))
+        self.tension = self._tensions(length, dt)
+        return self._node_forces(unit)
+
+    def _segments(self, pts: list) -> tuple[list, list]:
+        """Length and unit vector of every webbing segment between the nodes pts."""
         n_seg = self.n_seg
         length, unit = [0.0] * n_seg, [None] * n_seg
         for i in range(n_seg):
@@ -175,19 +192,24 @@ class Belt:
             seg = math.sqrt(dx * dx + dy * dy + dz * dz)
             length[i] = seg
             unit[i] = (dx / seg, dy / seg, dz / seg)
-        length[0] += self.spool_extra
-        u = self.u
-        ea = self.ea
-        s0 = length[0] - u[0]
-        self._spool(t, ea * s0 / u[0] if s0 > 0.0 else 0.0, ea / u[0])
+        return length, unit
+
+    def _capstan_factors(self, unit: list) -> list:
+        """exp(mu theta) at every slip node, theta the wrap angle between its two segments."""
         capstan = []
         for j, m in enumerate(self.mu):
             a, b = unit[j], unit[j + 1]
             cw = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])  # -d_prev . d_next at node j+1
             capstan.append(math.exp(m * (math.pi - math.acos(max(-1.0, min(1.0, cw))))))
+        return capstan
+
+    def _slip(self, length: list, capstan: list) -> None:
+        """Webbing slides through the slip nodes where the capstan limit is exceeded (up to
+        three sweeps along the belt), moving unstretched length between segments."""
+        u, ea = self.u, self.ea
         for _ in range(3):
             slipped = False
-            for j in range(n_seg - 1):
+            for j in range(self.n_seg - 1):
                 ua, ub = u[j], u[j + 1]
                 sa, sb = length[j] - ua, length[j + 1] - ub
                 ta = ea * sa / ua if sa > 0.0 else 0.0
@@ -206,9 +228,13 @@ class Belt:
                 slipped = True
             if not slipped:  # a sweep without slip leaves nothing for the next one to do
                 break
-        tension = [0.0] * n_seg
+
+    def _tensions(self, length: list, dt: float) -> list:
+        """Elastic plus strain-rate-damping tension of every segment (taut only)."""
+        u, ea = self.u, self.ea
+        tension = [0.0] * self.n_seg
         inv_dt = 1.0 / dt
-        for i in range(n_seg):
+        for i in range(self.n_seg):
             stretch = length[i] - u[i]
             strain = stretch / u[i]
             rate = (strain - self.strain_prev[i]) * inv_dt
@@ -221,10 +247,13 @@ class Belt:
             # damping is bounded by the elastic force so a sudden slip cannot spike the force
             damp = 0.0 if i == 0 else max(-t_el, min(0.5 * t_el, ea * self.tau * rate))
             tension[i] = max(t_el + damp, 0.0)
-        self.tension = tension
-        forces = [[0.0, 0.0, 0.0] for _ in range(n_seg + 1)]
-        for i in range(n_seg):
-            f, d = tension[i], unit[i]
+        return tension
+
+    def _node_forces(self, unit: list) -> list:
+        """Force on each node from the tensions of its two segments."""
+        forces = [[0.0, 0.0, 0.0] for _ in range(self.n_seg + 1)]
+        for i in range(self.n_seg):
+            f, d = self.tension[i], unit[i]
             fa, fb = forces[i], forces[i + 1]
             fa[0] += f * d[0]
             fa[1] += f * d[1]

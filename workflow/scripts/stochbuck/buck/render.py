@@ -84,9 +84,18 @@ def _segment_box(client, a, b, width, colour) -> None:
     _place(client, vis, 0.5 * (np.asarray(a) + np.asarray(b)), rot)
 
 
-def draw_scene(client, model, belt, airbag, frame, t_s: float) -> None:
-    """Add visual copies of every part at its current pose."""
-    for part in model.interior.parts:
+def draw_scene(client, world, belt, airbag, frame, t_s: float) -> None:
+    """Add visual copies of every part at its current pose (world: a run.SampleWorld)."""
+    _draw_interior(client, world.interior)
+    _draw_occupant(client, world.occupant)
+    hub, rot, _ = world.steering.hub_state()
+    _draw_rim(client, hub, rot, world.steering.rim_radius)
+    _draw_belt(client, world.occupant, belt, frame)
+    _draw_airbag(client, airbag, hub, rot, t_s)
+
+
+def _draw_interior(client, interior) -> None:
+    for part in interior.parts:
         pos, orn = client.getBasePositionAndOrientation(part.body)
         colour = COLOURS["door"] if part.name in ("door", "arm_rest") else COLOURS["interior"]
         _place(
@@ -95,7 +104,9 @@ def draw_scene(client, model, belt, airbag, frame, t_s: float) -> None:
             pos,
             matrix_from_quat(orn),
         )
-    occ = model.occupant
+
+
+def _draw_occupant(client, occ) -> None:
     for seg in occ.segments:
         link = occ.link(seg.name)
         if link < 0:
@@ -115,15 +126,20 @@ def draw_scene(client, model, belt, airbag, frame, t_s: float) -> None:
             kw["half"] = list(shape["half"])
         vis = _visual(client, shape["type"], COLOURS["occupant"], **kw)
         _place(client, vis, centre, rot)
-    hub, rot, _ = model.steering.hub_state()
+
+
+def _draw_rim(client, hub, rot, rim_radius: float) -> None:
     n_seg = 16
     up, y = rot[:, 0], rot[:, 1]
     ring = [
-        hub + model.steering.rim_radius * (np.cos(a) * up + np.sin(a) * y)
+        hub + rim_radius * (np.cos(a) * up + np.sin(a) * y)
         for a in np.linspace(0, 2 * np.pi, n_seg + 1)
     ]
     for a, b in zip(ring[:-1], ring[1:]):
         _segment_box(client, a, b, 0.012, COLOURS["rim"])
+
+
+def _draw_belt(client, occ, belt, frame) -> None:
     ls_th = client.getLinkState(occ.body, occ.link("thorax"))
     ls_ab = client.getLinkState(occ.body, occ.link("abdomen"))
     pos, orn = client.getBasePositionAndOrientation(occ.body)
@@ -135,17 +151,23 @@ def draw_scene(client, model, belt, airbag, frame, t_s: float) -> None:
     )
     for a, b in zip(nodes[:-1], nodes[1:]):
         _segment_box(client, a, b, 0.024, COLOURS["belt"])
+
+
+def _draw_airbag(client, airbag, hub, rot, t_s: float) -> None:
+    """Outline of the bag face and its edge, so the occupant stays visible."""
     depth = airbag.face_depth(t_s)
-    if depth > 0.0:  # outline of the bag face and its edge, so the occupant stays visible
-        face = hub + depth * rot[:, 2]
-        rim = [
-            face + airbag.radius * (np.cos(a) * up + np.sin(a) * y)
-            for a in np.linspace(0, 2 * np.pi, 25)
-        ]
-        for a, b in zip(rim[:-1], rim[1:]):
-            _segment_box(client, a, b, 0.01, COLOURS["airbag"])
-        for a in rim[:-1:3]:
-            _segment_box(client, a, a - depth * rot[:, 2], 0.006, COLOURS["airbag"])
+    if not depth > 0.0:  # folded (or no bag)
+        return
+    up, y = rot[:, 0], rot[:, 1]
+    face = hub + depth * rot[:, 2]
+    rim = [
+        face + airbag.radius * (np.cos(a) * up + np.sin(a) * y)
+        for a in np.linspace(0, 2 * np.pi, 25)
+    ]
+    for a, b in zip(rim[:-1], rim[1:]):
+        _segment_box(client, a, b, 0.01, COLOURS["airbag"])
+    for a in rim[:-1:3]:
+        _segment_box(client, a, a - depth * rot[:, 2], 0.006, COLOURS["airbag"])
 
 
 def snapshot(client, path, width: int = 800, height: int = 600) -> None:

@@ -29,6 +29,13 @@ class Steering:
     def __init__(self, client, cfg: dict, sample: dict):
         st = cfg["steering"]
         self.client = client
+        self._place(st, sample)
+        self._rim_law(st, sample)
+        self.body = self._create_body(st)
+        self._set_dynamics(st, cfg["interior"]["default_friction"])
+
+    def _place(self, st: dict, sample: dict) -> None:
+        """Hub position and steering frame at rest, after the sample's slide and rotation."""
         alpha = np.radians(st["column_angle_deg"])
         axis = np.array([-np.cos(alpha), 0.0, np.sin(alpha)])
         up = np.array([np.sin(alpha), 0.0, np.cos(alpha)])
@@ -38,6 +45,8 @@ class Steering:
         tilt = rot_y(np.radians(float(sample["steering_rotation_deg"])))  # + = rim up
         self.hub0 = mount + tilt @ (hub - mount)
         self.rot0 = tilt @ np.column_stack([up, [0.0, 1.0, 0.0], axis])
+
+    def _rim_law(self, st: dict, sample: dict) -> None:
         self.rim_radius = st["rim_radius_mm"] * MM
         self.pivot_offset = st["rim_pivot_below_hub_mm"] * MM
         self.lever = self.rim_radius - self.pivot_offset
@@ -51,6 +60,8 @@ class Steering:
         self.k_unload = self.rim_force * self.curve_f[1] / (self.curve_x[1] * self.theta_full)
         self.theta_plastic = 0.0
 
+    def _rim_shape(self, st: dict) -> int:
+        """The rim as rim_segments capsules (chords of the rim circle) in the wheel link frame."""
         n_seg = int(st["rim_segments"])
         tube = st["rim_tube_radius_mm"] * MM
         chord = 2.0 * self.rim_radius * np.sin(np.pi / n_seg)
@@ -64,14 +75,19 @@ class Steering:
             for p in phis
         ]
         orients = [_quat_z_to([-np.sin(p), np.cos(p), 0.0]) for p in phis]
-        rim = client.createCollisionShapeArray(
-            shapeTypes=[client.GEOM_CAPSULE] * n_seg,
+        return self.client.createCollisionShapeArray(
+            shapeTypes=[self.client.GEOM_CAPSULE] * n_seg,
             radii=[tube] * n_seg,
             lengths=[chord] * n_seg,
             collisionFramePositions=centres,
             collisionFrameOrientations=orients,
         )
-        self.body = client.createMultiBody(
+
+    def _create_body(self, st: dict) -> int:
+        """Mass-0 base at the hub, prismatic column carriage, revolute wheel below the spoke."""
+        client = self.client
+        rim = self._rim_shape(st)
+        return client.createMultiBody(
             baseMass=0.0,
             baseCollisionShapeIndex=-1,
             basePosition=self.hub0.tolist(),
@@ -87,12 +103,15 @@ class Steering:
             linkJointTypes=[client.JOINT_PRISMATIC, client.JOINT_REVOLUTE],
             linkJointAxis=[[0, 0, 1], [0, 1, 0]],
         )
+
+    def _set_dynamics(self, st: dict, friction: float) -> None:
+        client = self.client
         m_w, r = st["wheel_mass_kg"], self.rim_radius
         client.changeDynamics(
             self.body,
             1,
             localInertiaDiagonal=[0.5 * m_w * r * r, 0.5 * m_w * r * r, m_w * r * r],
-            lateralFriction=cfg["interior"]["default_friction"],
+            lateralFriction=friction,
             contactStiffness=st["rim_stiffness_kn_per_m"] * KN,
             contactDamping=2.0 * KN,
         )
