@@ -2,10 +2,12 @@
 #
 # Frame: buck (vehicle) frame, x forward, y left (outboard for the left-hand-drive driver), z up,
 # origin at the driver's H-point (SgRP). Lengths in mm, angles in deg, forces in kN, masses in kg
-# (the loader converts to SI). "published" = a number from a cited source; "chosen" = a project
-# choice with the reasoning next to it. docs/buck.md describes the model.
-
-pulse_basis_file: resources/pulse_basis_lumped_mass.csv
+# (the loader converts to SI). Every value says where it comes from: "published" = a number from
+# the cited source; "derived" = computed from published numbers as shown; "chosen" = a project
+# choice, the reasoning next to it; "calibrated" = fitted against the thesis' near-side oblique
+# DOE (docs/calibration.md: search ranges, method, results). docs/buck.md describes the model.
+# The crash-pulse basis is not set here: the buck takes it from its caller (config/config.yaml
+# pulse.basis_file).
 
 solver:
   time_step_s: 2.0e-4            # chosen: converged (24 LHS samples vs 0.1 ms: head excursion
@@ -16,8 +18,8 @@ solver:
   min_end_time_s: 0.14           # ... but at least 140 ms (peak chest load ~ 60-120 ms) ...
   max_end_time_s: 0.20           # ... and at most 200 ms
   interior_update_interval_steps: 2   # chosen: kinematic interior pose refreshed every 0.4 ms
-  monitor_interval_steps: 2      # contact queries and failure checks every 0.4 ms
-  record_interval_s: 1.0e-3      # time histories stored at 1 ms
+  monitor_interval_steps: 2      # chosen: contact queries and failure checks every 0.4 ms
+  record_interval_s: 1.0e-3      # chosen: time histories (and the rib cage's load history) at 1 ms
   max_penetration_mm: 80.0       # chosen: deeper contact = numerical failure
   max_speed_mps: 60.0            # chosen: any link faster than this relative to the buck = blow-up
 
@@ -25,130 +27,132 @@ buck_motion:
   # Pulse applied as a uniform inertial (d'Alembert) field in a frame that translates with the
   # yaw axis point but does not rotate: pybullet gravity = g - a(t) of that point. Yaw turns the
   # kinematic interior about the vertical axis through it.
-  gravity_mps2: 9.81
-  # Vertical yaw axis (buck x, y), mm from the driver's H-point: the buck turns around the
-  # occupant (thesis), so the axis lies on the driver's centreline inside the seated occupant's
-  # footprint, ahead of the H-point over the thighs. x calibrated (docs/calibration.md) inside
-  # 0-250 mm, behind the steering hub (x 280 mm) so that nose-left yaw carries the airbag
-  # outboard with the occupant, as the thesis describes; the driver's door beside the chest,
-  # behind the axis, then swings into the occupant, more so at higher delta-V. (Was [-200, 0],
-  # the resting thorax, before the phase-5 recalibration. An axis on the vehicle centreline,
-  # y -375, moves the hub rearward with yaw, and removing yaw then lowered the expected number of
-  # fractured ribs in near-frontal crashes, against the thesis: docs/calibration.md.)
+  gravity_mps2: 9.81             # standard gravity
+  # Vertical yaw axis (buck x, y), mm from the driver's H-point. y chosen: on the driver's
+  # centreline, inside the seated occupant's footprint, because the buck turns around the
+  # occupant (thesis); an axis on the vehicle centreline moves the hub rearward with yaw
+  # (docs/calibration.md). x calibrated inside 0-250 mm, ahead of the H-point over the thighs
+  # and behind the steering hub (x 280 mm), so that nose-left yaw carries the airbag outboard
+  # with the occupant, as the thesis describes, and the driver's door beside the chest, behind
+  # the axis, swings into the occupant, more so at higher delta-V.
   yaw_axis_mm: [91.13, 0.0]
   ip_intrusion_profile:          # chosen: LPINTR is the left-IP value; the three beam points get
     y_left_mm: 400.0             #   fractions of it (near-side intrusion is largest at the door)
     y_mid_mm: -375.0             #   vehicle centreline (Macey & Wardle W20 ~ 350-375 mm)
-    y_right_mm: -1150.0          #   passenger side
-    fraction_left: 1.0
-    fraction_mid: 0.4
-    fraction_right: 0.0
+    y_right_mm: -1150.0          #   passenger side (centreline mirrored: -375 - 775)
+    fraction_left: 1.0           #   the full LPINTR at the door ...
+    fraction_mid: 0.4            #   ... 40 % at the centreline ...
+    fraction_right: 0.0          #   ... none at the passenger door
   # Intrusion grows in proportion to the vehicle's crush (its displacement relative to free flight),
   # normalised to 1 at the pulse end (chosen: intrusion is driven by crush of the front structure).
 
 interior:
+  # Boxes of the averaged interior (buck/interior.py); friction is the sample's Table 5 value
+  # where the thesis gives one (seat, IP, door), else default_friction. Stiffness and damping
+  # are pybullet contact stiffness / damping (force ~ k x penetration).
   default_friction: 0.2          # published: thesis default contact friction
   seat_cushion:
-    top_point_mm: [0.0, 0.0, -105.0]   # H-point ~100 mm above the compressed cushion (SAE manikin)
+    top_point_mm: [0.0, 0.0, -105.0]   # published: H-point ~100 mm above the compressed cushion
+                                       # (SAE manikin)
     angle_deg: 14.0              # chosen: cushion front raised (anti-submarining ramp)
-    length_mm: 520.0
-    rear_x_mm: -220.0
-    width_mm: 500.0
-    thickness_mm: 120.0
+    length_mm: 520.0             # chosen: cushion depth of a mid-size car seat
+    rear_x_mm: -220.0            # chosen: rear edge behind the H-point, under the buttocks
+    width_mm: 500.0              # chosen: wider than the pelvis (340 mm)
+    thickness_mm: 120.0          # chosen: box depth below the cushion surface
     stiffness_kn_per_m: 40.0     # chosen: foam + flesh ~ 50 mm under crash-type load (Macey & Wardle)
-    damping_kns_per_m: 1.5
+    damping_kns_per_m: 1.5       # chosen
   seat_back:
     angle_deg: 25.0              # published: torso angle 25 deg (EU seat rules); A40 22-24 deg
     offset_behind_torso_line_mm: 118.0   # chosen: back surface of the trunk segments
-    bottom_mm: -60.0             # along the torso line from the H-point
-    top_mm: 640.0
-    width_mm: 500.0
-    thickness_mm: 100.0
+    bottom_mm: -60.0             # chosen: along the torso line from the H-point ...
+    top_mm: 640.0                # ... to the shoulders
+    width_mm: 500.0              # chosen: as the cushion
+    thickness_mm: 100.0          # chosen
     stiffness_kn_per_m: 30.0     # chosen: seat back foam, softer than the cushion
-    damping_kns_per_m: 1.0
+    damping_kns_per_m: 1.0       # chosen
   head_rest:
     gap_mm: 60.0                 # chosen: head to head-rest backset
-    stiffness_kn_per_m: 20.0
-    damping_kns_per_m: 0.5
+    stiffness_kn_per_m: 20.0     # chosen: soft head-rest foam
+    damping_kns_per_m: 0.5       # chosen
   floor:
     top_z_mm: -275.0             # published: H30 250-275 mm (Macey & Wardle), 270 mm UMTRI
-    x_range_mm: [300.0, 1100.0]
+    x_range_mm: [300.0, 1100.0]  # chosen: under the feet, from the seat front to the toe pan
   toe_pan:
     x_at_floor_mm: 960.0         # chosen: toe board ahead of the ball of the foot
-    angle_deg: 45.0
+    angle_deg: 45.0              # chosen: toe board inclination
   knee_bolster:
     knee_gap_mm: 200.0           # published: knee to bolster ~200 mm (Atkinson et al. 2009-01-0390)
     face_tilt_deg: 35.0          # chosen: gives the published 67 deg femur-to-bolster angle
-    z_range_mm: [-80.0, 280.0]
-    width_mm: 560.0
+    z_range_mm: [-80.0, 280.0]   # chosen: covers both knees at rest and as the thighs rise
+    width_mm: 560.0              # chosen: spans both knees
     damping_kns_per_m: 1.0       # chosen; stiffness is knee_stiffness_kn_per_100mm (Table 5)
   upper_ip:
     x_front_face_mm: 700.0       # chosen: dash face ahead of the wheel
-    z_range_mm: [280.0, 560.0]
-    stiffness_kn_per_m: 400.0    # chosen: stiff dashboard
-  # Door trim and arm rest: calibrated (issue 4) with workflow/scripts/calibration_search.py
-  # against the thesis' near-side oblique DOE (docs/calibration.md: ranges, values, why). Both
-  # are crushable foam pads (buck/padding.py): `stiffness_kn_per_m` is the elastic rise, then the
-  # crush plateau over the stroke, then the inner panel. `damping_kns_per_m` only acts where
-  # pybullet's own contact remains (head, forearms, legs).
+    z_range_mm: [280.0, 560.0]   # chosen: from the knee bolster's top to the dash top
+    stiffness_kn_per_m: 400.0    # chosen: stiff dashboard (damping fixed 5 kN s/m in interior.py)
+  # Door trim and arm rest: calibrated (issue 4) with workflow/scripts/calibration_search.py.
+  # Both are crushable foam pads (buck/padding.py): `stiffness_kn_per_m` is the elastic rise,
+  # then the crush plateau over the stroke, then the inner panel. `damping_kns_per_m` only acts
+  # where pybullet's own contact remains (head, forearms, legs).
   door:
-    # searched 360-420 mm around the derived 390 (W3/2 - W20 = 1475/2 - 350, Macey & Wardle,
-    # medium car; 350 in a medium SUV); calibrated 371.4
+    # calibrated within 360-420 mm around the derived 390 (W3/2 - W20 = 1475/2 - 350, Macey &
+    # Wardle, medium car; 350 in a medium SUV): inner trim surface, y from the H-point
     y_trim_mm: 371.4
-    x_range_mm: [-600.0, 800.0]
-    z_range_mm: [-150.0, 560.0]  # waist line ~560 mm above the H-point (chosen)
+    x_range_mm: [-600.0, 800.0]  # chosen: front door from behind the seat back to the dash
+    z_range_mm: [-150.0, 560.0]  # chosen: waist line ~560 mm above the H-point
     stiffness_kn_per_m: 150.0    # chosen: padded trim over the inner door panel
-    damping_kns_per_m: 2.0
-    crush:                       # searched: plateau 2-8 kN, stroke 15-60 mm
+    damping_kns_per_m: 2.0       # chosen
+    crush:                       # calibrated within plateau 2-8 kN, stroke 15-60 mm
       plateau_kn: 6.915
       stroke_mm: 19.09
-      panel_stiffness_kn_per_m: 1764.0   # searched 300-2000 (inner door panel)
+      panel_stiffness_kn_per_m: 1764.0   # calibrated within 300-2000 (inner door panel)
       unload_stiffness_kn_per_m: 1000.0  # chosen: crushed foam does not spring back
-      damping_kns_per_m2: 10.54          # searched 0-20 (Hunt-Crossley, zero at first touch)
+      damping_kns_per_m2: 10.54          # calibrated within 0-20 (Hunt-Crossley: zero at first
+                                         # touch)
   arm_rest:
-    # protrusion: searched 50-100 mm (production door arm rests stand ~5-10 cm proud of the
-    # trim); calibrated 57.15. The gap to the arm rest sets the delta-V and PDOF at which
-    # mechanism II starts.
+    # calibrated within 50-100 mm (production door arm rests stand ~5-10 cm proud of the trim):
+    # the gap to the arm rest sets the delta-V and PDOF at which mechanism II starts
     protrusion_mm: 57.15
-    # height: searched top 300-360 mm above the H-point, 80 mm tall; calibrated 247.8-327.8. It
-    # spans the surrogate's lateral ribs 9-11 where the torso meets it, the ribs the thesis
-    # reports arm-rest impacts bending.
+    # calibrated, 80 mm tall: it spans the surrogate's lateral ribs 9-11 where the torso meets
+    # it, the ribs the thesis reports arm-rest impacts bending
     z_range_mm: [247.8, 327.8]
-    x_range_mm: [-350.0, 300.0]
-    stiffness_kn_per_m: 350.6    # searched 100-400 (elastic rise of the foam)
-    damping_kns_per_m: 2.0
-    crush:                       # searched: plateau 1-6 kN, stroke 10-60 mm
+    x_range_mm: [-350.0, 300.0]  # chosen: beside the torso and the thighs
+    stiffness_kn_per_m: 350.6    # calibrated within 100-400 (elastic rise of the foam)
+    damping_kns_per_m: 2.0       # chosen: as the door
+    crush:                       # calibrated within plateau 1-6 kN, stroke 10-60 mm
       plateau_kn: 4.8
       stroke_mm: 21.12
-      panel_stiffness_kn_per_m: 1764.0
-      unload_stiffness_kn_per_m: 1000.0
-      damping_kns_per_m2: 10.54
+      panel_stiffness_kn_per_m: 1764.0   # calibrated: the door's inner panel
+      unload_stiffness_kn_per_m: 1000.0  # chosen: as the door
+      damping_kns_per_m2: 10.54          # calibrated: as the door
   # share of a door / arm-rest load on an upper arm that presses the arm onto the lateral chest
-  # (the rest goes through the shoulder); searched 0-1, calibrated 0.9806: the arm is a spacer
-  # between the trim and the chest, so nearly all of its door load reaches the ribs
+  # (the rest goes through the shoulder); calibrated within 0-1: the arm is a spacer between the
+  # trim and the chest, so nearly all of its door load reaches the ribs
   arm_to_chest_share: 0.9806
-  b_pillar:
+  b_pillar:                      # chosen: rigid pillar behind the door (300 kN/m in interior.py)
     x_range_mm: [-470.0, -350.0]
-    y_inner_mm: 400.0
+    y_inner_mm: 400.0            # inner surface, just outboard of the door trim
     z_range_mm: [-200.0, 900.0]
 
 steering:
   hub_mm: [280.0, 0.0, 420.0]    # derived: H17 ~ 650-700 mm above heel, L6 550 mm (UMTRI); gives
                                  # ~360 mm sternum-to-hub along the column (IIHS: >= 254 mm)
   column_angle_deg: 23.0         # chosen: typical column angle to the horizontal
-  column_mount_distance_mm: 450.0  # pivot of steering_rotation_deg, along the column from the hub
-  rim_radius_mm: 190.0
-  rim_tube_radius_mm: 16.0
-  rim_segments: 12
+  column_mount_distance_mm: 450.0  # chosen: pivot of steering_rotation_deg, along the column
+                                   # from the hub
+  rim_radius_mm: 190.0           # chosen: 380 mm wheel, typical of passenger cars
+  rim_tube_radius_mm: 16.0       # chosen: 32 mm rim grip
+  rim_segments: 12               # chosen: capsule chords that make up the rim contact shape
   rim_pivot_below_hub_mm: 60.0   # chosen: pivot below the spoke root (thesis: lower-rim pivot)
   rim_full_deformation_mm: 60.0  # chosen: lower-rim travel at normalised deformation 1
-  # Normalised rim force vs normalised deformation: progressive, ~3x at full deformation (thesis).
+  # Normalised rim force (x steering_rim_force_kn, Table 5) vs normalised deformation:
+  # published shape, progressive, ~3x at full deformation (thesis); chosen breakpoints.
   rim_curve_x: [0.0, 0.05, 0.5, 1.0]
   rim_curve_force: [0.0, 1.0, 1.6, 3.0]
-  rim_damping_nms_per_rad: 5.0
-  column_stroke_max_mm: 100.0    # chosen: typical energy-absorbing stroke
-  column_mass_kg: 3.0
-  wheel_mass_kg: 2.5
+  rim_damping_nms_per_rad: 5.0   # chosen: damping of the rim pivot
+  column_stroke_max_mm: 100.0    # chosen: typical energy-absorbing stroke (force: Table 5)
+  column_mass_kg: 3.0            # chosen: moving column carriage
+  wheel_mass_kg: 2.5             # chosen: wheel with the folded airbag module
   rim_stiffness_kn_per_m: 300.0  # chosen: contact stiffness of the rim tube
   grip_force_n: 150.0            # chosen: hands held on the rim up to this force per axis
 
@@ -159,12 +163,13 @@ airbag:
   inflation_time_ms: 30.0        # chosen: driver bags deploy in ~30-50 ms (Autoliv data)
   depth_factor: 1.5              # chosen: face depth = factor x volume / (pi r^2) (pillow shape)
   vent_area_mm2: 1500.0          # chosen: two ~31 mm vents
-  vent_discharge_coefficient: 0.6
+  vent_discharge_coefficient: 0.6  # chosen: typical orifice discharge coefficient
   gas_rt_j_per_kg: 2.0e5         # chosen: hot inflator gas, isothermal
-  atmospheric_pressure_bar: 1.013
-  edge_softening_mm: 40.0        # contact fades out over this band at the bag edge
-  friction_slip_speed_mps: 0.05  # regularisation of Coulomb friction on the bag face
-  # Occupant contact spheres: link, centre in the link frame (mm), radius (mm).
+  atmospheric_pressure_bar: 1.013  # standard atmosphere
+  edge_softening_mm: 40.0        # chosen: contact fades out over this band at the bag edge
+  friction_slip_speed_mps: 0.05  # chosen: regularisation of Coulomb friction on the bag face
+  # Occupant contact spheres (chosen: the head sphere is the head's contact sphere, the two
+  # thorax spheres cover the chest's front): link, centre in the link frame (mm), radius (mm).
   contact_spheres:
     - {link: head, centre_mm: [10.0, 0.0, 0.0], radius_mm: 95.0}
     - {link: thorax, centre_mm: [0.0, 0.0, 55.0], radius_mm: 110.0}
@@ -177,41 +182,49 @@ belt:
   d_ring_mm: [-320.0, 340.0, 620.0]       # chosen: upper anchorage on the B-pillar, above and
                                           # behind the shoulder (ECE R14 zone 530 mm up the torso)
   buckle_mm: [-90.0, -200.0, -120.0]      # chosen: lap angle 53 deg (FMVSS 210: 30-75 deg), ECE R14
-  outboard_anchor_mm: [-120.0, 210.0, -160.0]  # >= 350 mm apart, >= 120 mm from the centre plane
+  outboard_anchor_mm: [-120.0, 210.0, -160.0]  # chosen: lower anchorages >= 350 mm apart and
+                                               # >= 120 mm from the centre plane (ECE R14)
   spool_webbing_mm: 300.0        # chosen: webbing on the spool that stretches with the R segment
   d_ring_friction: 0.1           # chosen: low-friction turning loop (not a thesis parameter)
-  comfort_tension_n: 5.0
+  comfort_tension_n: 5.0         # chosen: retractor spring tension before the crash
   # Routing points where the webbing lies on the body (link frame, mm). Thorax frame: x normal to
   # the torso line (forward), z along it (up); pelvis frame: buck axes at the H-point.
+  shoulder_points:
+  # Chosen: on the thorax's contact ellipsoid, as a belt lies on a 50th-percentile male.
   shoulder_points:
     - {link: thorax, point_mm: [70.0, 90.0, 95.0]}     # over the outboard clavicle
     - {link: thorax, point_mm: [90.0, -95.0, -80.0]}   # lower inboard ribs
   lap_points:
     - {link: pelvis, point_mm: [85.0, -130.0, -25.0]}  # inboard iliac crest
     - {link: pelvis, point_mm: [85.0, 130.0, -25.0]}   # outboard iliac crest
-  pretensioner_duration_ms: 30.0  # published: 0-30 ms after trigger (thesis)
+  pretensioner_duration_ms: 30.0  # published: 0-30 ms after trigger (thesis); the curve below
+                                  # ends there (the code reads the curve, not this key)
+  # normalised pretensioner force (x belt_pretensioner_kn, Table 5) vs time after the trigger
   pretensioner_curve_ms: [0.0, 3.0, 8.0, 30.0]        # chosen shape: fires, peaks, decays
   pretensioner_curve_force: [0.0, 1.0, 1.0, 0.0]
-  pretensioner_max_stroke_mm: 120.0
+  pretensioner_max_stroke_mm: 120.0  # chosen: webbing the pretensioner can reel in
+  # normalised limiter force (x belt_limiter_kn, Table 5) vs spool-out
   limiter_curve_mm: [0.0, 10.0, 150.0]                # published shape: rises quickly, then holds
   limiter_curve_force: [0.0, 1.0, 1.0]
-  locked_spool_stiffness_kn_per_m: 400.0  # used when the limiter is switched off (rigid lock)
+  locked_spool_stiffness_kn_per_m: 400.0  # chosen: used when the limiter is switched off (rigid
+                                          # lock)
 
 occupant:
   # 50th-percentile male (THUMS AM50 ~175 cm, 77 kg); segment data de Leva 1996 (male).
-  body_mass_kg: 77.0
-  stature_mm: 1750.0
+  body_mass_kg: 77.0             # published: THUMS AM50
+  stature_mm: 1750.0             # published: THUMS AM50
   torso_angle_deg: 25.0          # published: EU seat rule torso angle
   # de Leva 1996 segment lengths of the 1741 mm reference male (mm), scaled to stature.
   lengths_mm: {lower_trunk: 145.7, middle_trunk: 215.5, upper_trunk: 242.1, head: 242.9,
                upper_arm: 281.7, forearm: 268.9, hand: 86.2, thigh: 422.2, shank: 434.0,
                foot: 258.1}
-  reference_stature_mm: 1741.0
+  reference_stature_mm: 1741.0   # published: de Leva's reference male
+  # de Leva 1996 segment masses, % of body mass.
   mass_percent: {head: 6.94, upper_trunk: 15.96, middle_trunk: 16.33, lower_trunk: 11.17,
                  upper_arm: 2.71, forearm: 1.62, hand: 0.61, thigh: 14.16, shank: 4.33,
                  foot: 1.37}
   neck_mass_fraction_of_head: 0.19   # chosen: de Leva's head (vertex-C7) includes the neck
-  neck_length_mm: 100.0
+  neck_length_mm: 100.0          # chosen: C7 to C1 (the occupant's neck segment)
   # Radii of gyration (% of length; sagittal-x / transverse-y / longitudinal-z), de Leva 1996.
   gyration_percent: {head: [30.3, 31.5, 26.1], upper_arm: [28.5, 26.9, 15.8],
                      forearm: [27.6, 26.5, 12.1], thigh: [32.9, 32.9, 14.9],
@@ -221,11 +234,13 @@ occupant:
     pelvis: [115.0, 170.0, 105.0]
     abdomen: [100.0, 150.0, 115.0]
     thorax: [110.0, 165.0, 135.0]
-  pelvis_centre_mm: [-20.0, 0.0, 5.0]
-  hip_half_width_mm: 85.0
-  shoulder_half_width_mm: 180.0
-  shoulder_below_c7_mm: 45.0
-  thigh_angle_deg: 12.0          # chosen: thigh rise in the seated posture
+  # Chosen seated geometry and contact-shape sizes of a 50th-percentile male (mm from the
+  # H-point or the joint named).
+  pelvis_centre_mm: [-20.0, 0.0, 5.0]   # pelvis CoM, just behind and above the H-point
+  hip_half_width_mm: 85.0        # hip joints either side of the centre plane
+  shoulder_half_width_mm: 180.0  # shoulder joints either side of the centre plane
+  shoulder_below_c7_mm: 45.0     # shoulder joints along the torso line below C7
+  thigh_angle_deg: 12.0          # thigh rise in the seated posture
   shank_angle_deg: 50.0          # forward lean of the shank from vertical (heel on the floor)
   head_radius_mm: 95.0
   neck_radius_mm: 50.0
@@ -233,18 +248,18 @@ occupant:
   shank_radius_mm: 48.0
   upper_arm_radius_mm: 45.0
   forearm_radius_mm: 38.0
-  foot_box_mm: [240.0, 90.0, 70.0]
+  foot_box_mm: [240.0, 90.0, 70.0]   # length, width, height
   hand_grip_clock_deg: 60.0      # hands at 10 and 2 o'clock on the rim
   # Passive joint stiffness (N m/rad per axis x/y/z in the parent frame), damping (N m s/rad),
   # soft range (rad, symmetric) beyond which the stiffness rises by limit_stiffness_factor.
   # Chosen: passive values of the order of published cadaver/volunteer data, no muscle tone.
   limit_stiffness_factor: 20.0
   joints:
-    # Axial twist (third value) calibrated (docs/calibration.md): range searched 0.05-0.3 rad,
-    # final 0.0742 rad, 4.3 deg (White & Panjabi: L1-S1 axial rotation ~2 deg per level, ~+-5 deg in all;
-    # the thoracic joint stands for the lower thoracic levels, ~2 deg each, the upper thoracic
-    # twist is inside the rigid thorax); stiffness allowed 80-300 Nm/rad, final 300 (was 0.3 rad
-    # and 80/100 Nm/rad, which let the thorax turn 75-90 deg inboard in a -15 deg crash).
+    # Lumbar and thoracic axial twist (third value): range calibrated within 0.05-0.3 rad to
+    # 0.0742 rad, 4.3 deg (White & Panjabi: L1-S1 axial rotation ~2 deg per level, ~+-5 deg in
+    # all; the thoracic joint stands for the lower thoracic levels, ~2 deg each, the upper
+    # thoracic twist is inside the rigid thorax); stiffness calibrated within 80-300 Nm/rad. A
+    # softer twist lets a belted thorax turn far inboard in a near-frontal crash.
     lumbar: {stiffness: [150.0, 150.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.35, 0.5, 0.0742]}
     thoracic: {stiffness: [200.0, 200.0, 300.0], damping: [5.0, 5.0, 3.0], range: [0.3, 0.4, 0.0742]}
     lower_neck: {stiffness: [30.0, 30.0, 15.0], damping: [1.0, 1.0, 0.5], range: [0.5, 0.6, 0.6]}
@@ -254,5 +269,6 @@ occupant:
     hip: {stiffness: [30.0, 30.0, 20.0], damping: [2.0, 2.0, 1.0], range: [0.5, 0.8, 0.5]}
     knee: {stiffness: [10.0], damping: [1.0], range: [0.8]}
     ankle: {stiffness: [20.0], damping: [0.5], range: [0.4]}
-  self_contact_friction: 1.0     # occupant side of contacts; Bullet multiplies the two frictions
+  self_contact_friction: 1.0     # chosen: occupant side of contacts; Bullet multiplies the two
+                                 # frictions, so the interior's value is the contact's
 

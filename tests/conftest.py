@@ -35,11 +35,12 @@ def cfg():
 
 
 @pytest.fixture(scope="session")
-def basis(cfg):
-    """The pulse basis the default buck config names."""
+def basis():
+    """The pulse basis the default study config names (config/config.yaml pulse.basis_file)."""
     from stochbuck.pulse import load_pulse_basis
 
-    return load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    return load_pulse_basis(REPO / study["pulse"]["basis_file"])
 
 
 def make_workdir(path: Path) -> Path:
