@@ -12,7 +12,7 @@ from stochbuck.buck import run_sample
 from stochbuck.buck.padding import CrushLaw
 from stochbuck.parameters import nominal_sample
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 PAD = {
     "stiffness_kn_per_m": 200.0,

@@ -13,7 +13,7 @@ import pytest
 from stochbuck.buck import run_batch, run_sample
 from stochbuck.parameters import nominal_sample
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
