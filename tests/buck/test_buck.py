@@ -61,7 +61,9 @@ def test_frontal_56_nominal_restraints(frontal56, catalogue):
     assert 1.0 * limiter_n < peaks["shoulder_belt_force_kn"] * 1e3 < 1.5 * limiter_n
     assert peaks["pelvis_excursion_mm"] < 200.0
     assert 300.0 < peaks["head_excursion_mm"] < 550.0
-    assert np.isfinite(peaks["airbag_contact_ms"])
+    # the occupant meets the bag after it fires (nominal trigger ~21 ms), before the peak load
+    trigger_ms = nominal_sample(catalogue)["airbag_trigger_ms"]
+    assert trigger_ms < peaks["airbag_contact_ms"] < peaks["peak_chest_load_ms"]
     assert peaks["airbag_force_kn"] > 1.0
     assert not peaks["side_structure_contact"]
 
@@ -198,8 +200,13 @@ def test_batch_determinism_and_failure_kept(catalogue, short_cfg, basis):
     assert batch["side_structure_contact"].dtype == bool
 
 
-def test_cli_json_and_unknown_key(capsys):
-    from stochbuck import cli_run_case
+def test_cli_json_and_unknown_key(capsys, catalogue, cfg, basis):
+    """The CLI's JSON is the run of the nominal sample with the --set switch, and its risks are
+    the pipeline's risk chain at the given age (higher at 70 than at 30)."""
+    import pandas as pd
+
+    from stochbuck import cli_run_case, risk
+    from stochbuck.ribcage import RibCage
 
     argv = [
         "--delta-v-kmh",
@@ -222,20 +229,23 @@ def test_cli_json_and_unknown_key(capsys):
     ]
     assert cli_run_case.main(argv) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    for key in (
-        "shoulder_belt_force_kn",
-        "side_structure_contact",
-        "head_excursion_mm",
-        "pelvis_excursion_mm",
-        "rib_strain_in_1",
-        "status",
-    ):
-        assert key in out
     assert out["status"] == "ok"
-    # the rib cage fills every strain, and the risk columns follow from them
-    assert all(out[f"rib_strain_{side}_{k}"] >= 0 for side in ("in", "out") for k in range(1, 13))
-    assert 0 <= out["p_ais3"] <= out["p_ais2"] <= 1
-    assert out["expected_nfr"] >= 0
+    sample = nominal_sample(catalogue, {"delta_v_kmh": 56.0, "pdof_deg": 0.0})
+    sample["airbag_enabled"] = False
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    direct = run_sample(sample, cfg, basis, rib_cage=cage).peaks
+    strains = [f"rib_strain_{side}_{k}" for side in ("in", "out") for k in range(1, 13)]
+    same = ["chest_deflection_mm", "shoulder_belt_force_kn", "lap_belt_force_kn"]
+    same += ["side_structure_contact", "head_excursion_mm", "pelvis_excursion_mm"]
+    for key in strains + same:
+        assert out[key] == direct[key], key
+    assert np.isnan(direct["airbag_contact_ms"])  # the switch reached the run
+    table = risk.risk_table(pd.DataFrame([direct]), [30.0, 70.0], risk.fit_weibull())
+    at = {age: table[table["age_years"] == age].iloc[0] for age in (30.0, 70.0)}
+    for key in ("p_ais2", "p_ais3", "expected_nfr"):
+        assert out[key] == pytest.approx(float(at[70.0][key]), rel=1e-12)
+    assert at[70.0]["expected_nfr"] > at[30.0]["expected_nfr"]  # older ribs break sooner
+    assert out["p_ais3"] < out["p_ais2"]  # AIS3+ needs more fractured ribs than AIS2+
 
     assert (
         cli_run_case.main(["--delta-v-kmh", "56", "--pdof-deg", "0", "--set", "no_such_key=1"]) == 2
@@ -271,3 +281,29 @@ def test_pulse_direction_stays_fixed_on_the_ground_while_the_buck_yaws(catalogue
     gx_c, gy_c, _ = constant.gravity_history(9.81)[k]
     angle_c = np.degrees(np.arctan2(gy_c, gx_c))  # turned with the buck by the yaw angle
     assert angle_c == pytest.approx(30.0 + np.degrees(constant.yaw_rad[k]), abs=1e-6)
+
+
+def test_settle_sample_is_the_catalogue_centre(catalogue):
+    """Settling uses each buck parameter's published centre (normal mu before truncation, uniform
+    midpoint), not nominal_sample's median, which truncation shifts."""
+    from stochbuck.buck.run import BUCK_PARAMETERS, default_settle_sample, settle_sample
+
+    settle = settle_sample(catalogue)
+    assert list(settle) == list(BUCK_PARAMETERS)
+    assert settle == default_settle_sample()
+    expected = {
+        "steering_slide_mm": 0.0,
+        "steering_rotation_deg": 0.0,
+        "steering_rim_force_kn": 2.8,
+        "steering_column_force_kn": 4.8,
+        "side_structure_distance_mm": 0.0,
+        "ip_distance_mm": 0.0,
+        "knee_stiffness_kn_per_100mm": 9.45,
+        "seat_friction": 0.3,
+        "ip_friction": 0.3,
+        "door_friction": 0.3,
+        "airbag_trigger_ms": float(np.exp(3.04)),
+    }
+    assert {k: settle[k] for k in expected} == expected
+    # the door's truncation (-60, +20 mm) moves the median ~10 mm towards the occupant
+    assert nominal_sample(catalogue)["side_structure_distance_mm"] < -9.0
