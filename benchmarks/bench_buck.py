@@ -24,8 +24,8 @@ from stochbuck.buck import load_buck_config, run_sample  # noqa: E402
 from stochbuck.buck.kinematics import end_time_s  # noqa: E402
 from stochbuck.buck.run import SampleWorld, default_settle_sample, settled_state  # noqa: E402
 from stochbuck.buck.world import new_client  # noqa: E402
+from stochbuck.config.catalogue import load_parameter_catalogue  # noqa: E402
 from stochbuck.design import sample_design  # noqa: E402
-from stochbuck.parameters import load_parameter_catalogue  # noqa: E402
 from stochbuck.pulse import load_pulse_basis  # noqa: E402
 from stochbuck.ribcage import RibCage  # noqa: E402
 from stochbuck.ribcage.replay import replay_history  # noqa: E402

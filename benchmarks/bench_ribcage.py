@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
@@ -112,7 +113,8 @@ def buck_histories(n_samples: int, seed: int) -> tuple[list, list]:
     from stochbuck.pulse import load_pulse_basis
 
     cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
     catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
     design = sample_design(catalogue, n_samples, seed)
     client = new_client()

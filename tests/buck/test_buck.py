@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from stochbuck.buck import run_batch, run_sample
-from stochbuck.parameters import nominal_sample
+from stochbuck.config.catalogue import nominal_sample
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -205,7 +205,8 @@ def test_cli_json_and_unknown_key(capsys, catalogue, cfg, basis):
     the pipeline's risk chain at the given age (higher at 70 than at 30)."""
     import pandas as pd
 
-    from stochbuck import cli_run_case, risk
+    from stochbuck import risk
+    from stochbuck.cli import run_case as cli_run_case
     from stochbuck.ribcage import RibCage
 
     argv = [
@@ -216,6 +217,8 @@ def test_cli_json_and_unknown_key(capsys, catalogue, cfg, basis):
         "--set",
         "airbag_enabled=false",
         "--json",
+        "--config",
+        str(REPO / "config" / "config.yaml"),
         "--parameters",
         str(REPO / "config" / "parameters.yaml"),
         "--buck-config",

@@ -10,7 +10,7 @@ import pytest
 
 from stochbuck.buck import run_sample
 from stochbuck.buck.padding import CrushLaw
-from stochbuck.parameters import nominal_sample
+from stochbuck.config.catalogue import nominal_sample
 
 REPO = Path(__file__).resolve().parents[2]
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..parameters import load_parameter_catalogue
+from ..config.catalogue import load_parameter_catalogue
 from .airbag import Airbag
 from .belt import Belt
 from .interior import Interior, build_parts

@@ -20,6 +20,7 @@ from .. import risk
 from ..buck import load_buck_config, run_sample
 from ..buck.run import PEAK_COLUMNS, SWITCHES
 from ..config.catalogue import load_parameter_catalogue, nominal_sample
+from ..config.settings import load_config
 from ..pulse import load_pulse_basis
 from ..ribcage import RibCage
 
@@ -63,17 +64,28 @@ def _parse_sets(items, catalogue) -> tuple[dict, dict]:
     return params, switches
 
 
+def _input_paths(args: argparse.Namespace) -> dict[str, Path]:
+    """The model files: each from its option, else from the study config (the one source)."""
+    study = load_config(args.config)
+    return {
+        "parameters": Path(args.parameters or study["parameters_file"]),
+        "buck": Path(args.buck_config or study["buck_file"]),
+        "ribcage": Path(args.ribcage_config or study["ribcage_file"]),
+        "basis": Path(args.pulse_basis or study["pulse"]["basis_file"]),
+    }
+
+
 def run_case(args: argparse.Namespace) -> int:
-    catalogue = load_parameter_catalogue(args.parameters)
+    paths = _input_paths(args)
+    catalogue = load_parameter_catalogue(paths["parameters"])
     params, switches = _parse_sets(args.set, catalogue)
     overrides = {"delta_v_kmh": args.delta_v_kmh, "pdof_deg": args.pdof_deg, **params}
     sample = nominal_sample(catalogue, overrides)
     sample.update(switches)
     sample["age_years"] = args.age_years
-    cfg = load_buck_config(args.buck_config)
-    basis_path = Path(args.pulse_basis or cfg["pulse_basis_file"])
-    basis = load_pulse_basis(basis_path)
-    cage = RibCage.from_config(args.ribcage_config)
+    cfg = load_buck_config(paths["buck"])
+    basis = load_pulse_basis(paths["basis"])
+    cage = RibCage.from_config(paths["ribcage"])
     result = run_sample(sample, cfg, basis, rib_cage=cage)
     if args.image:
         t_peak = result.peaks["peak_chest_load_ms"]
@@ -127,10 +139,13 @@ def register(subparsers) -> None:
     )
     cmd.add_argument("--image", help="PNG snapshot at peak chest load")
     cmd.add_argument("--json", action="store_true", help="print the peaks as one JSON object")
-    cmd.add_argument("--parameters", default="config/parameters.yaml")
-    cmd.add_argument("--buck-config", default="config/buck.yaml")
-    cmd.add_argument("--ribcage-config", default="config/ribcage.yaml")
-    cmd.add_argument("--pulse-basis", default=None, help="default: buck.yaml pulse_basis_file")
+    cmd.add_argument(
+        "--config", default="config/config.yaml", help="study config naming the model files"
+    )
+    cmd.add_argument("--parameters", default=None, help="default: the config's parameters_file")
+    cmd.add_argument("--buck-config", default=None, help="default: the config's buck_file")
+    cmd.add_argument("--ribcage-config", default=None, help="default: the config's ribcage_file")
+    cmd.add_argument("--pulse-basis", default=None, help="default: the config's pulse.basis_file")
     cmd.set_defaults(func=run_case)
 
 
