@@ -88,12 +88,12 @@ rule ablation_summary:
         table="results/ablation/table9_relative_error.csv",
         markdown="results/ablation/table9_relative_error.md",
         rib_change="results/ablation/rib_probability_change.csv",
-        fig28=report(
+        fig28=report_if_exists(
             "results/figures/fig28_ablation_error_vs_yaw.png",
             caption="../report/ablation_fig28_error_vs_yaw.rst",
             category="Boundary-condition ablation",
         ),
-        fig30=report(
+        fig30=report_if_exists(
             "results/figures/fig30_ablation_rib_change_no_yaw.png",
             caption="../report/ablation_fig30_rib_change_no_yaw.rst",
             category="Boundary-condition ablation",

@@ -1,4 +1,5 @@
 import hashlib
+import os
 from pathlib import Path
 
 # Shared helpers for the rules: paths and which optional inputs a phase needs.
@@ -71,3 +72,24 @@ def source_hash(*subpackages):
 
 
 PHYSICS_CODE = source_hash("buck", "ribcage")
+
+
+def report_if_exists(value, **kwargs):
+    """`report(value, **kwargs)` for the files that exist now, the bare path for the others.
+
+    `snakemake --report` parses the Snakefile anew and builds the DAG of the default target
+    (`all`), and its auto_report raises for any report-flagged file of that DAG that does not
+    exist. After a smaller target (`validate` has no ablation) the report would fail. The check
+    runs at parse time, so in report mode it reads what the earlier runs left: figures of
+    targets that were not run are left out of the report instead of failing it. During a run
+    the report flag has no effect, so the check changes nothing there. Relative paths resolve
+    against the working directory, which snakemake has already changed to `-d`/`--directory`
+    (or `workdir:`) before it parses the rules. `value` may be one path or a list (expand());
+    each file is checked on its own.
+
+    Make the report in its own call after the run: with `--report-after-run` the rules are
+    parsed before the run, so files that run makes are left out.
+    """
+    if isinstance(value, (str, os.PathLike)):
+        return report(value, **kwargs) if os.path.exists(value) else value
+    return [report_if_exists(item, **kwargs) for item in value]

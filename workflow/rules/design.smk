@@ -7,7 +7,7 @@ rule sample_design:
         fitted=fitted_parameters_input,
     output:
         samples="results/design/samples.parquet",
-        marginals=report(
+        marginals=report_if_exists(
             "results/design/marginals.png",
             caption="../report/design_marginals.rst",
             category="Design",

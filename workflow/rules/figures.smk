@@ -3,7 +3,7 @@
 
 rule bolt_figure:
     output:
-        figure=report(
+        figure=report_if_exists(
             "results/figures/fig02_bolt_monte_carlo.png",
             caption="../report/fig02_bolt_monte_carlo.rst",
             category="Figures",

@@ -10,22 +10,22 @@ rule fit_field:
         flow="results/fitting/cohort_flow.csv",
         cases="results/fitting/field_cases.parquet",
         fits="results/fitting/fits.yaml",
-        fig21=report(
+        fig21=report_if_exists(
             "results/figures/fig21_delta_v_fit.png",
             caption="../report/fig21_delta_v_fit.rst",
             category="Boundary conditions",
         ),
-        fig22=report(
+        fig22=report_if_exists(
             "results/figures/fig22_pdof_fit.png",
             caption="../report/fig22_pdof_fit.rst",
             category="Boundary conditions",
         ),
-        fig23=report(
+        fig23=report_if_exists(
             "results/figures/fig23_ip_intrusion_fit.png",
             caption="../report/fig23_ip_intrusion_fit.rst",
             category="Boundary conditions",
         ),
-        fig24=report(
+        fig24=report_if_exists(
             "results/figures/fig24_floor_intrusion_fit.png",
             caption="../report/fig24_floor_intrusion_fit.rst",
             category="Boundary conditions",
@@ -62,7 +62,7 @@ rule fit_edr_bias:
     output:
         table6="results/fitting/winsmash_vs_edr.csv",
         angle="results/fitting/pdof_vs_pulse_angle.csv",
-        fig25=report(
+        fig25=report_if_exists(
             "results/figures/fig25_pdof_vs_pulse_angle.png",
             caption="../report/fig25_pdof_vs_pulse_angle.rst",
             category="Boundary conditions",

@@ -53,7 +53,7 @@ rule mechanisms_doe:
         comparison="results/mechanisms/published_comparison_age30.csv",
         dv50="results/mechanisms/dv50.csv",
         summary="results/mechanisms/summary.yaml",
-        heatmaps=report(
+        heatmaps=report_if_exists(
             expand("results/mechanisms/heatmap_p_ais3_age{age}.png", age=MECH_AGES),
             caption="../report/mechanisms_heatmap.rst",
             category="Injury mechanisms",
@@ -75,22 +75,22 @@ rule mechanisms_cases:
         buck=config["buck_file"],
         basis=config["pulse"]["basis_file"],
     output:
-        strains_i=report(
+        strains_i=report_if_exists(
             "results/figures/fig35_mechanism_i_rib_strains.png",
             caption="../report/mechanisms_fig35_rib_strains_i.rst",
             category="Injury mechanisms",
         ),
-        strains_ii=report(
+        strains_ii=report_if_exists(
             "results/figures/fig36_mechanism_ii_rib_strains.png",
             caption="../report/mechanisms_fig36_rib_strains_ii.rst",
             category="Injury mechanisms",
         ),
-        snapshot_i=report(
+        snapshot_i=report_if_exists(
             "results/mechanisms/snapshot_mechanism_i.png",
             caption="../report/mechanisms_snapshot_i.rst",
             category="Injury mechanisms",
         ),
-        snapshot_ii=report(
+        snapshot_ii=report_if_exists(
             "results/mechanisms/snapshot_mechanism_ii.png",
             caption="../report/mechanisms_snapshot_ii.rst",
             category="Injury mechanisms",

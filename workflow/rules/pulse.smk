@@ -10,17 +10,17 @@ rule pulse_analysis:
         regressions="results/pulse/ev_regressions.csv",
         reconstruction="results/pulse/reconstruction_error.csv",
         records="results/pulse/library_records.csv",
-        fig26=report(
+        fig26=report_if_exists(
             "results/figures/fig26_pulse_eigenvectors.png",
             caption="../report/fig26_pulse_eigenvectors.rst",
             category="Boundary conditions",
         ),
-        fig27=report(
+        fig27=report_if_exists(
             "results/figures/fig27_pulse_shape_vs_delta_v.png",
             caption="../report/fig27_pulse_shape_vs_delta_v.rst",
             category="Boundary conditions",
         ),
-        fig09=report(
+        fig09=report_if_exists(
             "results/figures/fig09_pulse_reconstruction.png",
             caption="../report/fig09_pulse_reconstruction.rst",
             category="Boundary conditions",

@@ -4,7 +4,7 @@
 rule weibull_fit:
     output:
         fit="results/risk/weibull_fit.yaml",
-        figure=report(
+        figure=report_if_exists(
             "results/figures/fig20_weibull_failure_strain.png",
             caption="../report/fig20_weibull_failure_strain.rst",
             category="Rib fracture risk",
@@ -36,7 +36,7 @@ rule rib_probability_figure:
     input:
         risk="results/risk/risk.parquet",
     output:
-        figure=report(
+        figure=report_if_exists(
             "results/figures/fig38_rib_fracture_probability.png",
             caption="../report/fig38_rib_fracture_probability.rst",
             category="Rib fracture risk",

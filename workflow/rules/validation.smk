@@ -9,7 +9,7 @@ rule field_risk_curves:
         curves="results/validation/field_curves.csv",
         coefficients="results/validation/field_coefficients.csv",
         selection="results/validation/field_term_selection.csv",
-        fig34=report(
+        fig34=report_if_exists(
             "results/figures/fig34_under_reporting.png",
             caption="../report/fig34_under_reporting.rst",
             category="Validation",
@@ -31,7 +31,7 @@ rule simulation_risk_curves:
     output:
         curves="results/validation/simulation_curves.csv",
         coefficients="results/validation/simulation_coefficients.csv",
-        fig39=report(
+        fig39=report_if_exists(
             "results/figures/fig39_true_vs_winsmash_delta_v.png",
             caption="../report/fig39_true_vs_winsmash_delta_v.rst",
             category="Validation",
@@ -53,7 +53,7 @@ rule full_regression:
     output:
         table="results/validation/full_regression.csv",
         meta="results/validation/full_regression_meta.yaml",
-        fig40=report(
+        fig40=report_if_exists(
             "results/figures/fig40_practical_significance.png",
             caption="../report/fig40_practical_significance.rst",
             category="Validation",
@@ -70,7 +70,7 @@ rule validation_summary:
     output:
         summary="results/validation/summary.md",
         headline="results/validation/headline.csv",
-        fig33=report(
+        fig33=report_if_exists(
             "results/figures/fig33_field_vs_simulation.png",
             caption="../report/fig33_field_vs_simulation.rst",
             category="Validation",
