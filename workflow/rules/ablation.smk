@@ -46,6 +46,8 @@ rule ablation_batch:
         peaks="results/ablation/batch_{variant}_{batch}.parquet",
     log:
         "logs/ablation/batch_{variant}_{batch}.log",
+    benchmark:
+        "results/benchmarks/ablation/batch_{variant}_{batch}.tsv"
     wildcard_constraints:
         variant="|".join(ABLATION_VARIANTS),
         batch=r"\d{4}",

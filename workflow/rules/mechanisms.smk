@@ -29,6 +29,8 @@ rule mechanisms_doe_row:
         peaks="results/mechanisms/rows/peaks_pdof{pdof}.parquet",
     log:
         "logs/mechanisms/doe_pdof{pdof}.log",
+    benchmark:
+        "results/benchmarks/mechanisms/doe_pdof{pdof}.tsv"
     wildcard_constraints:
         pdof=r"-?\d+(\.\d+)?",
     params:

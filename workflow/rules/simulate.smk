@@ -14,6 +14,8 @@ rule simulate_batch:
         peaks="results/simulation/batch_{batch}.parquet",
     log:
         "logs/simulation/batch_{batch}.log",
+    benchmark:
+        "results/benchmarks/simulate/batch_{batch}.tsv"
     wildcard_constraints:
         batch=r"\d{4}",
     group:
