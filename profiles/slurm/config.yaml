@@ -1,5 +1,6 @@
 # Snakemake profile for a SLURM cluster (pip install -e ".[slurm]" for the executor plugin).
 #   snakemake --profile profiles/slurm validate
+# Without SLURM: profiles/cluster-generic has the same settings for any submit command.
 executor: slurm
 jobs: 50
 latency-wait: 60
