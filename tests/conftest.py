@@ -77,3 +77,16 @@ def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.C
 @pytest.fixture()
 def workdir(tmp_path) -> Path:
     return make_workdir(tmp_path)
+
+
+@pytest.fixture(scope="session")
+def finished_workdir(tmp_path_factory) -> Path:
+    """One `validate` run of the tiny test config, shared by the workflow tests (tests/workflow/:
+    test_workflow, test_report, test_executor) so the suite runs the workflow once. Tests leave it
+    as they found it: one that changes results works on a copy (shutil.copytree keeps the
+    modification times, and .snakemake's metadata is copied along, so snakemake sees the copy as
+    complete), one that edits a config file restores its text and modification time.
+    """
+    workdir = make_workdir(tmp_path_factory.mktemp("e2e"))
+    run_snakemake(workdir, "validate")
+    return workdir
