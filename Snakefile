@@ -9,15 +9,15 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/design.smk"
-include: "workflow/rules/figures.smk"
-include: "workflow/rules/risk.smk"
-include: "workflow/rules/pulse.smk"
 include: "workflow/rules/fitting.smk"
+include: "workflow/rules/pulse.smk"
+include: "workflow/rules/design.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/risk.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/mechanisms.smk"
 include: "workflow/rules/ablation.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule validate:

@@ -44,15 +44,15 @@ def field_input_files(wildcards):
 def validation_summary_inputs(wildcards):
     """Simulation-side results always; the field curves only when field data are configured."""
     inputs = {
-        "simulation_curves": "results/validation/simulation_curves.csv",
-        "simulation_coefficients": "results/validation/simulation_coefficients.csv",
-        "regression": "results/validation/full_regression.csv",
-        "regression_meta": "results/validation/full_regression_meta.yaml",
-        "risk": "results/risk/risk.parquet",
+        "simulation_curves": rules.simulation_risk_curves.output.curves,
+        "simulation_coefficients": rules.simulation_risk_curves.output.coefficients,
+        "regression": rules.full_regression.output.table,
+        "regression_meta": rules.full_regression.output.meta,
+        "risk": rules.risk.output.risk,
     }
     if config["field_data"]["nass_dir"]:
-        inputs["field_curves"] = "results/validation/field_curves.csv"
-        inputs["field_coefficients"] = "results/validation/field_coefficients.csv"
+        inputs["field_curves"] = rules.field_risk_curves.output.curves
+        inputs["field_coefficients"] = rules.field_risk_curves.output.coefficients
     return inputs
 
 

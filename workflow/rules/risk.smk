@@ -19,9 +19,9 @@ rule weibull_fit:
 
 rule risk:
     input:
-        peaks="results/simulation/peaks.parquet",
-        samples="results/design/samples.parquet",
-        fit="results/risk/weibull_fit.yaml",
+        peaks=rules.gather_peaks.output.peaks,
+        samples=rules.sample_design.output.samples,
+        fit=rules.weibull_fit.output.fit,
     output:
         risk="results/risk/risk.parquet",
     log:
@@ -34,7 +34,7 @@ rule risk:
 
 rule rib_probability_figure:
     input:
-        risk="results/risk/risk.parquet",
+        risk=rules.risk.output.risk,
     output:
         figure=report_if_exists(
             "results/figures/fig38_rib_fracture_probability.png",

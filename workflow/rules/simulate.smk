@@ -6,7 +6,7 @@ BATCHES = [f"{b:04d}" for b in range(N_BATCHES)]
 
 rule simulate_batch:
     input:
-        samples="results/design/samples.parquet",
+        samples=rules.sample_design.output.samples,
         buck=config["buck_file"],
         ribcage=config["ribcage_file"],
         basis=config["pulse"]["basis_file"],
@@ -29,7 +29,7 @@ rule simulate_batch:
 
 rule gather_peaks:
     input:
-        expand("results/simulation/batch_{batch}.parquet", batch=BATCHES),
+        expand(rules.simulate_batch.output.peaks, batch=BATCHES),
     output:
         peaks="results/simulation/peaks.parquet",
         status="results/simulation/status_counts.csv",

@@ -4,7 +4,7 @@
 
 rule field_risk_curves:
     input:
-        cases="results/fitting/field_cases.parquet",
+        cases=rules.fit_field.output.cases,
     output:
         curves="results/validation/field_curves.csv",
         coefficients="results/validation/field_coefficients.csv",
@@ -26,8 +26,8 @@ rule field_risk_curves:
 
 rule simulation_risk_curves:
     input:
-        risk="results/risk/risk.parquet",
-        samples="results/design/samples.parquet",
+        risk=rules.risk.output.risk,
+        samples=rules.sample_design.output.samples,
     output:
         curves="results/validation/simulation_curves.csv",
         coefficients="results/validation/simulation_coefficients.csv",
@@ -48,8 +48,8 @@ rule simulation_risk_curves:
 
 rule full_regression:
     input:
-        risk="results/risk/risk.parquet",
-        samples="results/design/samples.parquet",
+        risk=rules.risk.output.risk,
+        samples=rules.sample_design.output.samples,
     output:
         table="results/validation/full_regression.csv",
         meta="results/validation/full_regression_meta.yaml",
