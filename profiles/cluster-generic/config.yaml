@@ -16,6 +16,8 @@ jobs: 4
 latency-wait: 60
 max-status-checks-per-second: 5
 rerun-triggers: [mtime, params, input, code]
+# after a killed run (and `snakemake --unlock`), the same command redoes the incomplete outputs
+rerun-incomplete: true
 default-resources:
   mem_mb: 2000
   runtime: 30        # minutes

@@ -6,6 +6,8 @@ jobs: 50
 latency-wait: 60
 retries: 1
 rerun-triggers: [mtime, params, input, code]
+# after a killed run (and `snakemake --unlock`), the same command redoes the incomplete outputs
+rerun-incomplete: true
 default-resources:
   # set these for your site
   slurm_partition: "normal"
