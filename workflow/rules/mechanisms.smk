@@ -2,18 +2,12 @@
 # A delta-V x PDOF design at nominal parameters, one job per PDOF row (every run starts from
 # the same settled state, so the split does not change a number), gathered into the DOE table.
 
+from stochbuck.mechanisms import grid_rows
+
 MECH = config["mechanisms"]
-MECH_EXCLUDED = {(float(p), float(v)) for p, v in MECH["excluded_cells"]}
-# PDOF row (wildcard value) -> the delta-Vs run in it; rows whose cells are all excluded drop out
-MECH_ROWS = {
-    f"{float(p):g}": [
-        float(v)
-        for v in MECH["delta_v_kmh"]
-        if (float(p), float(v)) not in MECH_EXCLUDED
-    ]
-    for p in MECH["pdof_deg"]
-}
-MECH_ROWS = {p: dvs for p, dvs in MECH_ROWS.items() if dvs}
+# PDOF row (wildcard value) -> the delta-Vs run in it, from the package's grid of the config;
+# rows whose cells are all excluded drop out
+MECH_ROWS = grid_rows(MECH)
 MECH_AGES = [f"{float(a):g}" for a in MECH["ages_years"]]
 
 

@@ -9,7 +9,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from stochbuck import ablation, risk
-from stochbuck.ablation_plots import plot_error_vs_yaw, plot_rib_change
+from stochbuck.ablation.plots import plot_error_vs_yaw, plot_rib_change
 
 sm = snakemake
 subset = pd.read_parquet(sm.input.subset)

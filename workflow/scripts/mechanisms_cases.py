@@ -9,10 +9,10 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import pandas as pd
 
-from stochbuck import mechanism_plots as plots
 from stochbuck import mechanisms as mech
 from stochbuck import risk
 from stochbuck.buck.world import load_buck_config
+from stochbuck.mechanisms import plots
 from stochbuck.parameters import load_parameter_catalogue
 from stochbuck.pulse import load_pulse_basis
 

@@ -11,9 +11,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from stochbuck import mechanism_plots as plots
 from stochbuck import mechanisms as mech
 from stochbuck import risk
+from stochbuck.mechanisms import plots
 
 sm = snakemake
 settings = sm.params.mechanisms

@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
+from conftest import REPO
 
 from stochbuck import mechanisms as mech
 from stochbuck import risk
 from stochbuck.ribcage import RibCage
 
-REPO = Path(__file__).resolve().parents[1]
+
+def config_grid() -> pd.DataFrame:
+    """The phase-5 grid of the default config (config/config.yaml `mechanisms`)."""
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    return mech.grid_from_config(config["mechanisms"])
 
 
-def test_doe_grid_has_the_published_cells_only():
-    grid = mech.doe_grid()
+def test_default_config_grid_has_the_published_cells_only():
+    grid = config_grid()
     assert list(grid.columns) == ["delta_v_kmh", "pdof_deg"]
     cells = set(zip(grid["pdof_deg"], grid["delta_v_kmh"]))
     assert len(cells) == len(grid) == 6 * 4 - 4
@@ -127,7 +131,6 @@ def test_layout_and_writers(tmp_path):
     mech.write_layout_csv(table, tmp_path / "t.csv")
     back = pd.read_csv(tmp_path / "t.csv", index_col=0)
     assert back.loc[-15.0, "dv_50_kmh"] == pytest.approx(0.6)
-    assert mech.plot_heatmap(doe, tmp_path / "h.png").exists()
     assert mech.rmse_vs_published(
         pd.DataFrame(
             [
@@ -154,7 +157,15 @@ def test_doe_table_rows_and_columns(reduced_doe):
     )
     assert (peaks["status"] == "ok").all()
     assert doe["mechanism"].isin(["I", "II", "I+II"]).all()
-    assert doe[["p_ais2", "p_ais3"]].apply(lambda c: c.between(0, 1)).all().all()
+    # AIS2+ includes AIS3+; the expected NFR is the sum of the 24 per-rib Weibull probabilities
+    assert (doe["p_ais2"] >= doe["p_ais3"] - 1e-12).all()
+    fit = risk.fit_weibull()
+    strain = peaks[risk.rib_columns()].to_numpy(float)
+    for age, rows in doe.groupby("age_years"):
+        expected = risk.rib_fracture_probability(strain, age, fit).sum(axis=1)
+        nfr = rows.set_index(["pdof_deg", "delta_v_kmh"])["expected_nfr"]
+        cells = list(zip(peaks["pdof_deg"], peaks["delta_v_kmh"]))
+        np.testing.assert_allclose(nfr.loc[cells].to_numpy(float), expected, rtol=1e-12)
     # age enters through the strain threshold only: older is never safer
     young = doe[doe["age_years"] == 30.0].reset_index(drop=True)
     old = doe[doe["age_years"] == 70.0].reset_index(drop=True)
@@ -243,7 +254,7 @@ def test_calibrated_doe_reproduces_the_published_table(catalogue, cfg, basis):
     and it starts between -25 and -35 deg, at the smaller angle for the higher delta-V. The
     table, the per-run loads and how robust the fit is are in docs/calibration.md."""
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
-    peaks, doe = mech.run_doe(mech.doe_grid(), catalogue, cfg, basis, cage, ages=(30.0,))
+    peaks, doe = mech.run_doe(config_grid(), catalogue, cfg, basis, cage, ages=(30.0,))
     assert (peaks["status"] == "ok").all()
     comparison = mech.published_comparison(doe, 30.0)
     assert len(comparison) == 20

@@ -15,8 +15,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from stochbuck.ablation import NFR_FLOOR, VARIANT_LABELS, VARIANTS
 from stochbuck.risk_plots import rib_pair_bars
+
+from .errors import NFR_FLOOR
+from .variants import VARIANT_LABELS, VARIANTS
 
 
 def plot_error_vs_yaw(runs: pd.DataFrame, path: str | Path, nfr_floor: float = NFR_FLOOR) -> str:

@@ -18,8 +18,9 @@ matplotlib.use("Agg")  # headless workflow: never open a display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import risk  # noqa: E402
-from .mechanisms import FAILED_LABEL, FRONTAL_SOURCES, MECHANISM_AGE_YEARS, layout_table  # noqa: E402
+from .. import risk  # noqa: E402
+from .attribution import FRONTAL_SOURCES, MECHANISM_AGE_YEARS  # noqa: E402
+from .tables import FAILED_LABEL, layout_table  # noqa: E402
 
 RIB_LEVELS = np.arange(1, risk.N_RIB_LEVELS + 1)
 SIDE_NAMES = {"in": "inboard", "out": "outboard"}

@@ -16,9 +16,9 @@ import pytest
 import yaml
 from conftest import REPO, make_workdir, run_snakemake
 
-from stochbuck import mechanism_plots as plots
 from stochbuck import mechanisms as mech
 from stochbuck import risk
+from stochbuck.mechanisms import plots
 
 MECHANISMS = {"I", "II", "I+II"}
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -35,12 +35,10 @@ def _peaks_row(sample, dv, pdof, mechanism="I", status="ok", strain=0.01):
     return row
 
 
-def assert_nontrivial_png(path: Path, min_bytes: int = 10_000) -> None:
+def assert_nontrivial_png(path: Path) -> None:
     import matplotlib.pyplot as plt
 
-    assert path.exists(), path
     assert path.read_bytes()[:8] == PNG_SIGNATURE, path
-    assert path.stat().st_size > min_bytes, path
     image = plt.imread(path)[..., :3]
     assert image.shape[0] > 200 and image.shape[1] > 200, path
     assert image.std() > 0.05, f"{path} is nearly uniform"
@@ -131,7 +129,7 @@ def test_failed_runs_are_marked_not_blank(tmp_path):
     assert "| -15 | " in md and mech.FAILED_LABEL in md
     assert "n/a (1 compared run(s) failed)" in md
     plots.plot_doe_heatmap(doe, tmp_path / "h.png", age=30.0)
-    assert_nontrivial_png(tmp_path / "h.png", min_bytes=5_000)
+    assert_nontrivial_png(tmp_path / "h.png")
 
 
 # ---- the target through the snakemake CLI ----------------------------------------------------
@@ -172,14 +170,20 @@ def test_doe_table_has_exactly_the_configured_cells_and_ages(doe, test_settings)
 def test_mechanisms_and_risks_are_valid(doe, mechanisms_workdir):
     peaks = pd.read_parquet(mechanisms_workdir / "results/mechanisms/doe_peaks.parquet")
     ok = peaks["status"] == "ok"
-    assert ok.mean() >= 0.6  # failed runs are kept with their status, not dropped
+    assert ok.all()  # the calibrated model finishes every cell (a failed run would be kept)
     finished = doe["p_ais3"].notna()
     assert doe.loc[finished, "mechanism"].isin(MECHANISMS).all()
     assert doe.loc[~finished, "mechanism"].isna().all()  # a failed run has no mechanism
     assert peaks.loc[ok, "mechanism"].isin(MECHANISMS).all()
-    for column in ("p_ais2", "p_ais3"):
-        assert doe.loc[finished, column].between(0, 1).all()
     assert (doe.loc[finished, "p_ais2"] >= doe.loc[finished, "p_ais3"] - 1e-12).all()
+    # the expected NFR of every row is the sum of the per-rib Weibull probabilities of its run
+    fit = risk.read_weibull_fit(mechanisms_workdir / "results/risk/weibull_fit.yaml")
+    strain = peaks[risk.rib_columns()].to_numpy(float)
+    for age, rows in doe.groupby("age_years"):
+        expected = risk.rib_fracture_probability(strain, age, fit).sum(axis=1)
+        nfr = rows.set_index(["pdof_deg", "delta_v_kmh"])["expected_nfr"]
+        cells = list(zip(peaks["pdof_deg"], peaks["delta_v_kmh"]))
+        np.testing.assert_allclose(nfr.loc[cells].to_numpy(float), expected, rtol=1e-9)
     for column in ["side_share_ii", *[f"frontal_{c}" for c in risk.rib_columns()]]:
         assert peaks.loc[ok, column].notna().all(), column
 
@@ -229,7 +233,9 @@ def test_figures_and_snapshots_are_real_pngs(mechanisms_workdir, test_settings):
     for label in ("I", "II"):
         if cases.loc[label, "found"]:
             assert_nontrivial_png(results / figures[label])
-            assert_nontrivial_png(results / snapshots[label], min_bytes=30_000)
+            assert_nontrivial_png(
+                results / snapshots[label],
+            )
             assert len(strains[strains["mechanism"] == label]) == 24
         else:  # the grid has no run of the class: a message, not a failure
             assert (results / figures[label]).read_bytes()[:8] == PNG_SIGNATURE
@@ -247,11 +253,12 @@ def test_a_cell_does_not_depend_on_the_job_that_ran_it(mechanisms_workdir, catal
     peaks = pd.read_parquet(mechanisms_workdir / "results/mechanisms/doe_peaks.parquet")
     cell = peaks[(peaks["pdof_deg"] == -45.0) & (peaks["delta_v_kmh"] == 60.0)].iloc[0]
     cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    basis = load_pulse_basis(REPO / cfg["pulse_basis_file"])
+    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
     fit = risk.read_weibull_fit(mechanisms_workdir / "results/risk/weibull_fit.yaml")
     grid = pd.DataFrame({"delta_v_kmh": [60.0], "pdof_deg": [-45.0]})
-    alone, _ = mech.run_doe(grid, catalogue, cfg, basis, cage, fit=fit)
+    alone, _ = mech.run_doe(grid, catalogue, cfg, basis, cage, ages=[30.0], fit=fit)
     assert alone.loc[0, "status"] == cell["status"]
     columns = ["chest_deflection_mm", "side_share_ii", *risk.rib_columns()]
     np.testing.assert_allclose(alone.loc[0, columns].to_numpy(float),

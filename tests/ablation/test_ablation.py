@@ -324,17 +324,26 @@ def test_ablation_target_end_to_end(ablation_workdir):
 
     table = pd.read_csv(out / "table9_relative_error.csv")
     bands = ablation.pdof_bands(test_config["pdof_band_edges_deg"])
-    assert len(table) >= 3 * (len(bands) + 1)
+    outside = int((runs["pdof_band"] == ablation.OUTSIDE_BAND).any())
+    assert len(table) == 3 * (len(bands) + outside + 1)
     overall = table[table.pdof_band == ablation.OVERALL_BAND]
     assert (overall["n_runs"] == n_subset).all()
     assert (overall["n"] + overall["n_failed"] + overall["n_below_floor"] == n_subset).all()
     assert "Table 9" in (out / "table9_relative_error.md").read_text()
     change = pd.read_csv(out / "rib_probability_change.csv")
     assert len(change) == 3 * 12
+    import matplotlib.pyplot as plt
+
     for figure in ("fig28_ablation_error_vs_yaw.png", "fig30_ablation_rib_change_no_yaw.png"):
-        assert (ablation_workdir / "results/figures" / figure).stat().st_size > 10_000
-    for log in ("subset", "summary", "gather_no_yaw"):
-        assert (ablation_workdir / "logs/ablation" / f"{log}.log").stat().st_size > 0
+        image = plt.imread(ablation_workdir / "results/figures" / figure)[..., :3]
+        assert image.shape[0] > 200 and image.shape[1] > 200, figure
+        assert image.std() > 0.05, f"{figure} is nearly uniform"
+    # the logs say what the rules did
+    logs = ablation_workdir / "logs/ablation"
+    assert f"ablation subset: {n_subset} of" in (logs / "subset.log").read_text()
+    assert f"no_yaw: {n_subset} reruns" in (logs / "gather_no_yaw.log").read_text()
+    markdown = (out / "table9_relative_error.md").read_text()
+    assert markdown in (logs / "summary.log").read_text()
     # nothing left to do
     dry = run_snakemake(ablation_workdir, "-n", "ablation")
     assert "Nothing to be done" in dry.stdout + dry.stderr
