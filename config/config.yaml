@@ -53,8 +53,9 @@ validation:
 
 # Simulation batch size: samples per job (one pybullet client per job). A sample's result does
 # not depend on the batch it runs in.
-# Phase 5 design of experiments (`mechanisms` target): nominal parameters on a delta-V x PDOF
-# grid; excluded cells are [pdof_deg, delta_v_kmh] pairs the thesis did not run (study.md).
+# Phase 5 design of experiments (`mechanisms` and `calibration` targets): nominal parameters on a
+# delta-V x PDOF grid; excluded cells are [pdof_deg, delta_v_kmh] pairs the thesis did not run
+# (study.md). The only source of the grid: rules and package read it from here.
 mechanisms:
   delta_v_kmh: [30, 40, 50, 60, 70, 80]
   pdof_deg: [-15, -25, -35, -45]
