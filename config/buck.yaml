@@ -1,11 +1,11 @@
-# Vehicle buck, restraints, occupant and solver settings for the pybullet surrogate (issue 3).
+# Vehicle buck, restraints, occupant and solver settings for the pybullet surrogate.
 #
 # Frame: buck (vehicle) frame, x forward, y left (outboard for the left-hand-drive driver), z up,
 # origin at the driver's H-point (SgRP). Lengths in mm, angles in deg, forces in kN, masses in kg
 # (the loader converts to SI). Every value says where it comes from: "published" = a number from
 # the cited source; "derived" = computed from published numbers as shown; "chosen" = a project
 # choice, the reasoning next to it; "calibrated" = fitted against the thesis' near-side oblique
-# DOE (docs/calibration.md: search ranges, method, results). docs/buck.md describes the model.
+# DOE (docs/calibration.md: values and ranges; docs/history.md: the searches). docs/buck.md describes the model.
 # The crash-pulse basis is not set here: the buck takes it from its caller (config/config.yaml
 # pulse.basis_file).
 
@@ -31,7 +31,7 @@ buck_motion:
   # Vertical yaw axis (buck x, y), mm from the driver's H-point. y chosen: on the driver's
   # centreline, inside the seated occupant's footprint, because the buck turns around the
   # occupant (thesis); an axis on the vehicle centreline moves the hub rearward with yaw
-  # (docs/calibration.md). x calibrated inside 0-250 mm, ahead of the H-point over the thighs
+  # (docs/history.md). x calibrated inside 0-250 mm, ahead of the H-point over the thighs
   # and behind the steering hub (x 280 mm), so that nose-left yaw carries the airbag outboard
   # with the occupant, as the thesis describes, and the driver's door beside the chest, behind
   # the axis, swings into the occupant, more so at higher delta-V.
@@ -90,7 +90,7 @@ interior:
     x_front_face_mm: 700.0       # chosen: dash face ahead of the wheel
     z_range_mm: [280.0, 560.0]   # chosen: from the knee bolster's top to the dash top
     stiffness_kn_per_m: 400.0    # chosen: stiff dashboard (damping fixed 5 kN s/m in interior.py)
-  # Door trim and arm rest: calibrated (issue 4) with workflow/scripts/calibration_search.py.
+  # Door trim and arm rest: calibrated on the phase-5 DOE (docs/calibration.md, docs/history.md).
   # Both are crushable foam pads (buck/padding.py): `stiffness_kn_per_m` is the elastic rise,
   # then the crush plateau over the stroke, then the inner panel. `damping_kns_per_m` only acts
   # where pybullet's own contact remains (head, forearms, legs).

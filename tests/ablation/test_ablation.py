@@ -14,7 +14,7 @@ from conftest import REPO, make_workdir, run_snakemake
 from stochbuck import ablation, risk
 from stochbuck.buck import run_sample
 from stochbuck.buck.kinematics import constant_pulse_angle_deg
-from stochbuck.parameters import nominal_sample
+from stochbuck.config.catalogue import nominal_sample
 from stochbuck.ribcage import RibCage
 
 SHORT_S = 0.05  # long enough for belt and airbag to load the chest, short enough to be quick

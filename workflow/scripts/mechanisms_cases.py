@@ -12,8 +12,8 @@ import pandas as pd
 from stochbuck import mechanisms as mech
 from stochbuck import risk
 from stochbuck.buck.world import load_buck_config
+from stochbuck.config.catalogue import load_parameter_catalogue
 from stochbuck.mechanisms import plots
-from stochbuck.parameters import load_parameter_catalogue
 from stochbuck.pulse import load_pulse_basis
 
 sm = snakemake

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from stochbuck.risk_plots import rib_pair_bars
+from stochbuck.risk.plots import rib_pair_bars
 
 from .errors import NFR_FLOOR
 from .variants import VARIANT_LABELS, VARIANTS

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from .. import risk
-from ..parameters import nominal_sample
+from ..config.catalogue import nominal_sample
 from .attribution import (
     FRONTAL_SOURCES,
     classify_mechanism,
