@@ -8,7 +8,8 @@ from pathlib import Path
 
 # The domain package lives beside the rule scripts.
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
-from stochbuck.config import check_config, fitted_parameter_names  # noqa: E402
+from stochbuck.config.catalogue import fitted_parameter_names  # noqa: E402
+from stochbuck.config.settings import check_config  # noqa: E402
 
 # Fills the schema defaults and raises a ConfigError naming the offending key.
 check_config(config, "config")

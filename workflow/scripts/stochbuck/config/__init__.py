@@ -1,18 +1,11 @@
-"""Settings: the study config and the parameter catalogue, each checked against its JSON schema
-(workflow/schemas/) on load, with a ConfigError that names the offending key and file."""
+"""Settings: the study config (`settings`) and the parameter catalogue (`catalogue`), each
+checked against its JSON schema (`schema`, workflow/schemas/) on load, with a ConfigError that
+names the offending key and file.
 
-from .catalogue import fitted_parameter_names, load_parameter_catalogue, nominal_sample
+Only the schema layer is re-exported here: the catalogue builds on stochbuck.design's
+distributions, which raise ConfigError, so importing it from this package's top would be a cycle.
+"""
+
 from .schema import ConfigError, check_against_schema, load_yaml
-from .settings import check_config, load_config, population_age_marginal
 
-__all__ = [
-    "ConfigError",
-    "check_against_schema",
-    "check_config",
-    "fitted_parameter_names",
-    "load_config",
-    "load_parameter_catalogue",
-    "load_yaml",
-    "nominal_sample",
-    "population_age_marginal",
-]
+__all__ = ["ConfigError", "check_against_schema", "load_yaml"]
