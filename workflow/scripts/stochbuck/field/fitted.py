@@ -125,10 +125,8 @@ def write_fitted_parameters(fits: dict, path: str | Path, data_description: str 
                 f"{fit['threshold_mm']:g} mm NASS coding threshold; data: {fit['data']}"
             ),
         }
-    # the module name stays as it was before stochbuck.field became a package: the file is a
-    # workflow output, which this refactor keeps byte-identical
     header = (
-        "# Phase 3 boundary conditions fitted to NASS/CDS by stochbuck.field_fits.\n"
+        "# Phase 3 boundary conditions fitted to NASS/CDS by stochbuck.field.fitted.\n"
         "# Same format as config/parameters.yaml; replaces its `source: fitted` entries.\n"
     )
     text = yaml.safe_dump({"parameters": entries}, sort_keys=False, width=100)
