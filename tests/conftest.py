@@ -91,3 +91,14 @@ def finished_workdir(tmp_path_factory) -> Path:
     workdir = make_workdir(tmp_path_factory.mktemp("e2e"))
     run_snakemake(workdir, "validate")
     return workdir
+
+
+@pytest.fixture(scope="session")
+def ablated_workdir(finished_workdir, tmp_path_factory) -> Path:
+    """A copy of the shared `validate` run with the `ablation` target run on top (the ablation
+    reruns only its subset; the population, risk and validation come from the shared run). Shared
+    by the ablation's end-to-end test and the report test."""
+    workdir = tmp_path_factory.mktemp("ablated") / "run"
+    shutil.copytree(finished_workdir, workdir, symlinks=True)
+    run_snakemake(workdir, "ablation")
+    return workdir

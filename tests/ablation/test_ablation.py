@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from conftest import REPO, make_workdir, run_snakemake
+from conftest import REPO, run_snakemake
 
 from stochbuck import ablation, risk
 from stochbuck.buck import run_sample
@@ -283,10 +283,8 @@ def test_batches_cover_the_table_once_for_any_size():
 
 
 @pytest.fixture(scope="module")
-def ablation_workdir(tmp_path_factory):
-    workdir = make_workdir(tmp_path_factory.mktemp("ablation"))
-    run_snakemake(workdir, "ablation")
-    return workdir
+def ablation_workdir(ablated_workdir):
+    return ablated_workdir
 
 
 @pytest.mark.slow

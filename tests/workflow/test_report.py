@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 from conftest import REPO, run_snakemake
 
@@ -51,18 +49,15 @@ def assert_not_in_report(html: str, figures: dict[str, str]) -> None:
         assert caption_phrase(caption) not in html
 
 
-def test_report_after_validate_then_after_ablation(finished_workdir, tmp_path):
+def test_report_after_validate_then_after_ablation(finished_workdir, ablated_workdir, tmp_path):
     # after `validate` alone: the default target `all` also holds the ablation, which has not run
     assert not (finished_workdir / "results/figures/fig28_ablation_error_vs_yaw.png").exists()
     html = make_report(finished_workdir, tmp_path / "report_validate.html")
     assert_in_report(html, VALIDATE_FIGURES)
     assert_not_in_report(html, ABLATION_FIGURES)
 
-    # after the ablation as well (on a copy: the shared run stays `validate` only)
-    workdir = tmp_path / "with_ablation"
-    shutil.copytree(finished_workdir, workdir, symlinks=True)
-    run_snakemake(workdir, "ablation")
-    html = make_report(workdir, tmp_path / "report_all.html")
+    # after the ablation as well (a copy of the shared run with `ablation` run on top)
+    html = make_report(ablated_workdir, tmp_path / "report_all.html")
     assert_in_report(html, {**VALIDATE_FIGURES, **ABLATION_FIGURES})
     # the report flags changed nothing about what is up to date
-    assert "Nothing to be done" in run_snakemake(workdir, "-n", "all").stdout
+    assert "Nothing to be done" in run_snakemake(ablated_workdir, "-n", "all").stdout
