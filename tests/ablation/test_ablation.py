@@ -282,16 +282,11 @@ def test_batches_cover_the_table_once_for_any_size():
         ablation.gather_variant([table, table.iloc[:1]], table["sample"])
 
 
-@pytest.fixture(scope="module")
-def ablation_workdir(ablated_workdir):
-    return ablated_workdir
-
-
 @pytest.mark.slow
-def test_ablation_target_end_to_end(ablation_workdir):
-    out = ablation_workdir / "results" / "ablation"
+def test_ablation_target_end_to_end(ablated_workdir):
+    out = ablated_workdir / "results" / "ablation"
     test_config = yaml.safe_load((REPO / "tests/config/config.yaml").read_text())["ablation"]
-    peaks = pd.read_parquet(ablation_workdir / "results/simulation/peaks.parquet")
+    peaks = pd.read_parquet(ablated_workdir / "results/simulation/peaks.parquet")
     n_subset = min(test_config["n_samples"], int((peaks.status == "ok").sum()))
     subset = pd.read_parquet(out / "subset.parquet")
     assert len(subset) == n_subset
@@ -333,15 +328,15 @@ def test_ablation_target_end_to_end(ablation_workdir):
     import matplotlib.pyplot as plt
 
     for figure in ("fig28_ablation_error_vs_yaw.png", "fig30_ablation_rib_change_no_yaw.png"):
-        image = plt.imread(ablation_workdir / "results/figures" / figure)[..., :3]
+        image = plt.imread(ablated_workdir / "results/figures" / figure)[..., :3]
         assert image.shape[0] > 200 and image.shape[1] > 200, figure
         assert image.std() > 0.05, f"{figure} is nearly uniform"
     # the logs say what the rules did
-    logs = ablation_workdir / "logs/ablation"
+    logs = ablated_workdir / "logs/ablation"
     assert f"ablation subset: {n_subset} of" in (logs / "subset.log").read_text()
     assert f"no_yaw: {n_subset} reruns" in (logs / "gather_no_yaw.log").read_text()
     markdown = (out / "table9_relative_error.md").read_text()
     assert markdown in (logs / "summary.log").read_text()
     # nothing left to do
-    dry = run_snakemake(ablation_workdir, "-n", "ablation")
+    dry = run_snakemake(ablated_workdir, "-n", "ablation")
     assert "Nothing to be done" in dry.stdout + dry.stderr
