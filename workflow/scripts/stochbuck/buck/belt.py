@@ -20,11 +20,10 @@ The D-ring anchorage stays a slip ring; every body node is one too, with belt_fr
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from .belt_path import chain_points, ellipsoid_surface, lift_off, surface_slide
+from . import webbing
+from .belt_path import chain_points, ellipsoid_surface, lift_off, on_links, surface_slide
 from .world import KN, MM, MS, get, vec_mm
 
 FIXED, THORAX, ABDOMEN, PELVIS = "fixed", "thorax", "abdomen", "pelvis"
@@ -111,6 +110,7 @@ class Belt:
         body_kinds = [kinds[i] for i in self.body_idx]
         # per link, the positions of its nodes among the body nodes (batched transforms)
         self._kind_idx = {k: np.flatnonzero([b == k for b in body_kinds]) for k in BODY}
+        self._link_of = np.array([BODY.index(b) for b in body_kinds])
         self._semi_rows = np.array([self.semi[k] for k in body_kinds])
         _, self._local_normal = ellipsoid_surface(self.local[self.body_idx], self._semi_rows)
         self.n_seg = len(kinds) - 1
@@ -120,8 +120,8 @@ class Belt:
         mu = [self.mu_body] * (self.n_seg - 1)
         mu[0] = self.mu_d_ring
         mu[self.i_buckle - 1] = self.mu_buckle
-        self.mu = mu  # slip node j+1 between segments j and j+1
-        self.tension = [0.0] * self.n_seg
+        self.mu = np.array(mu)  # slip node j+1 between segments j and j+1
+        self.tension = np.zeros(self.n_seg)
 
     def _spool_laws(self, bc, sample, pretensioner: bool, limiter: bool, t_trigger_s: float):
         """Pretensioner, load limiter and locked-spool settings, and the spool's state."""
@@ -146,13 +146,11 @@ class Belt:
         """World positions of all nodes on the body surfaces (anchorages: buck frame) and the
         outward surface normals at the body nodes."""
         out = self.local.copy()
-        normals = np.empty((len(self.body_idx), 3))
-        for kind in BODY:
-            sel = self._kind_idx[kind]
-            if len(sel):
-                pos, rot = poses[kind]
-                out[self.body_idx[sel]] = pos + self.local[self.body_idx[sel]] @ rot.T
-                normals[sel] = self._local_normal[sel] @ rot.T
+        link_pos = np.array([poses[kind][0] for kind in BODY])
+        link_rot = np.array([poses[kind][1] for kind in BODY])
+        normals = on_links(
+            self.local, self._local_normal, self.body_idx, self._link_of, link_pos, link_rot, out
+        )
         return out, normals
 
     def node_positions(self, frame, poses: dict, offsets=None) -> np.ndarray:
@@ -194,8 +192,8 @@ class Belt:
         """Snug belt on the settled occupant: every segment at the comfort tension."""
         length, _ = self._lengths(nodes)
         length[0] += self.spool_extra
-        self.u = (length / (1.0 + self.comfort / self.ea)).tolist()
-        self.strain_prev = (length / np.asarray(self.u) - 1.0).tolist()
+        self.u = length / (1.0 + self.comfort / self.ea)
+        self.strain_prev = length / self.u - 1.0
 
     # ---- spool ----
     def _spool_limit(self) -> float:
@@ -236,99 +234,16 @@ class Belt:
 
     # ---- one step ----
     def step(self, t: float, dt: float, nodes: np.ndarray):
-        """Update the webbing; returns the force on each node (n_nodes, 3).
-
-        Plain floats instead of numpy: ~10 segments per step, where numpy's per-call overhead
-        would cost more than the arithmetic.
-        """
-        length, unit = self._segments(nodes.tolist())
+        """Update the webbing; returns the force on each node (n_nodes, 3). The chain's
+        arithmetic runs in compiled loops (webbing.py); the spool law stays here."""
+        length, unit = webbing.segments(np.ascontiguousarray(nodes, dtype=float))
         length[0] += self.spool_extra
         u, ea = self.u, self.ea
         s0 = length[0] - u[0]
         self._spool(t, ea * s0 / u[0] if s0 > 0.0 else 0.0, ea / u[0])
-        self._slip(length, self._capstan_factors(unit))
-        self.tension = self._tensions(length, dt)
-        return self._node_forces(unit)
-
-    def _segments(self, pts: list) -> tuple[list, list]:
-        """Length and unit vector of every webbing segment between the nodes pts."""
-        n_seg = self.n_seg
-        length, unit = [0.0] * n_seg, [None] * n_seg
-        for i in range(n_seg):
-            a, b = pts[i], pts[i + 1]
-            dx, dy, dz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-            seg = math.sqrt(dx * dx + dy * dy + dz * dz)
-            length[i] = seg
-            unit[i] = (dx / seg, dy / seg, dz / seg)
-        return length, unit
-
-    def _capstan_factors(self, unit: list) -> list:
-        """exp(mu theta) at every slip node, theta the wrap angle between its two segments."""
-        capstan = []
-        for j, m in enumerate(self.mu):
-            a, b = unit[j], unit[j + 1]
-            cw = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])  # -d_prev . d_next at node j+1
-            capstan.append(math.exp(m * (math.pi - math.acos(max(-1.0, min(1.0, cw))))))
-        return capstan
-
-    def _slip(self, length: list, capstan: list) -> None:
-        """Webbing slides through the slip nodes where the capstan limit is exceeded (up to
-        three sweeps along the belt), moving unstretched length between segments."""
-        u, ea = self.u, self.ea
-        for _ in range(3):
-            slipped = False
-            for j in range(self.n_seg - 1):
-                ua, ub = u[j], u[j + 1]
-                sa, sb = length[j] - ua, length[j + 1] - ub
-                ta = ea * sa / ua if sa > 0.0 else 0.0
-                tb = ea * sb / ub if sb > 0.0 else 0.0
-                ka, kb = ea / ua, ea / ub
-                e = capstan[j]
-                if ta > e * tb:  # webbing slides into segment j
-                    d = (ta - e * tb) / (ka + e * kb)
-                elif tb > e * ta:
-                    d = -(tb - e * ta) / (kb + e * ka)
-                else:
-                    continue
-                d = max(-0.5 * ua, min(0.5 * ub, d))
-                u[j] = ua + d
-                u[j + 1] = ub - d
-                slipped = True
-            if not slipped:  # a sweep without slip leaves nothing for the next one to do
-                break
-
-    def _tensions(self, length: list, dt: float) -> list:
-        """Elastic plus strain-rate-damping tension of every segment (taut only)."""
-        u, ea = self.u, self.ea
-        tension = [0.0] * self.n_seg
-        inv_dt = 1.0 / dt
-        for i in range(self.n_seg):
-            stretch = length[i] - u[i]
-            strain = stretch / u[i]
-            rate = (strain - self.strain_prev[i]) * inv_dt
-            self.strain_prev[i] = strain
-            if stretch <= 0.0:
-                continue
-            t_el = ea * strain
-            # damping on the material strain rate (webbing sliding through a ring is not
-            # strain); the spool segment's force is set by the retractor law; elsewhere
-            # damping is bounded by the elastic force so a sudden slip cannot spike the force
-            damp = 0.0 if i == 0 else max(-t_el, min(0.5 * t_el, ea * self.tau * rate))
-            tension[i] = max(t_el + damp, 0.0)
-        return tension
-
-    def _node_forces(self, unit: list) -> list:
-        """Force on each node from the tensions of its two segments."""
-        forces = [[0.0, 0.0, 0.0] for _ in range(self.n_seg + 1)]
-        for i in range(self.n_seg):
-            f, d = self.tension[i], unit[i]
-            fa, fb = forces[i], forces[i + 1]
-            fa[0] += f * d[0]
-            fa[1] += f * d[1]
-            fa[2] += f * d[2]
-            fb[0] -= f * d[0]
-            fb[1] -= f * d[1]
-            fb[2] -= f * d[2]
+        self.tension, forces = webbing.webbing_step(
+            length, unit, u, self.strain_prev, self.mu, ea, self.tau, dt
+        )
         return forces
 
     @property

@@ -16,7 +16,10 @@ off the surface (the webbing leaving the body) is lifted onto the chord between 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 MAX_SLIDE_M = 4.0e-4  # chosen: at most 0.4 mm per slide update (1 m/s at 0.4 ms)
 
@@ -39,16 +42,23 @@ def chain_points(waypoints: np.ndarray, n: int) -> np.ndarray:
     return np.column_stack([np.interp(s_new, s, waypoints[:, d]) for d in range(3)])
 
 
+@njit(cache=True)
 def lift_off(nodes: np.ndarray, normals: np.ndarray, body: np.ndarray) -> np.ndarray:
     """Body nodes moved out onto the chord of their neighbours where it passes outside the
     surface (webbing leaving the body); nodes (n, 3) world, normals (n, 3) for body nodes."""
     out = nodes.copy()
-    mid = 0.5 * (nodes[body - 1] + nodes[body + 1])
-    lift = np.einsum("ij,ij->i", mid - nodes[body], normals)
-    out[body] += np.maximum(lift, 0.0)[:, None] * normals
+    for s in range(body.shape[0]):
+        i = body[s]
+        lift = 0.0
+        for a in range(3):
+            lift += (0.5 * (nodes[i - 1, a] + nodes[i + 1, a]) - nodes[i, a]) * normals[s, a]
+        if lift > 0.0:
+            for a in range(3):
+                out[i, a] += lift * normals[s, a]
     return out
 
 
+@njit(cache=True)
 def surface_slide(
     nodes: np.ndarray, normals: np.ndarray, tension: np.ndarray, body: np.ndarray, mu: float
 ) -> np.ndarray:
@@ -60,31 +70,68 @@ def surface_slide(
     mu F_n: the webbing sliding sideways over the skin (along the belt the webbing slides
     through the nodes by the capstan law, belt.py). At equilibrium the pull has no part across
     the belt: the taut webbing rides up or down the chest to its geodesic where friction lets it.
+    Across the belt only: along it the nodes keep their spacing (the webbing itself slides
+    through them), so no node bunches where the belt leaves the body.
     """
-    prev, nxt = nodes[body - 1] - nodes[body], nodes[body + 1] - nodes[body]
-    l_prev = np.linalg.norm(prev, axis=1)
-    l_next = np.linalg.norm(nxt, axis=1)
-    t_mean = 0.5 * (tension[body - 1] + tension[body])
-    pull = t_mean[:, None] * (prev / l_prev[:, None] + nxt / l_next[:, None])
-    f_n_signed = np.einsum("ij,ij->i", pull, normals)
-    # across the belt only: along it the nodes keep their spacing (the webbing itself slides
-    # through them), so no node bunches where the belt leaves the body
-    along = nxt / l_next[:, None] - prev / l_prev[:, None]
-    n = normals
-    across = np.column_stack(
-        [
-            n[:, 1] * along[:, 2] - n[:, 2] * along[:, 1],
-            n[:, 2] * along[:, 0] - n[:, 0] * along[:, 2],
-            n[:, 0] * along[:, 1] - n[:, 1] * along[:, 0],
-        ]
-    )  # normals x along
-    across /= np.maximum(np.linalg.norm(across, axis=1, keepdims=True), 1e-12)
-    f_t = np.einsum("ij,ij->i", pull, across)[:, None] * across
-    f_t_norm = np.linalg.norm(f_t, axis=1)
-    excess = f_t_norm - mu * np.maximum(-f_n_signed, 0.0)
-    k_t = t_mean * (1.0 / l_prev + 1.0 / l_next)
-    ok = (excess > 0.0) & (k_t > 0.0)
-    step = np.divide(excess, k_t, out=np.zeros_like(excess), where=ok)
-    step = np.minimum(step, MAX_SLIDE_M)
-    direction = np.divide(f_t, f_t_norm[:, None], out=np.zeros_like(f_t), where=ok[:, None])
-    return step[:, None] * direction
+    move = np.zeros((body.shape[0], 3))
+    e_prev, e_next, along, across = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    for s in range(body.shape[0]):
+        i = body[s]
+        l_prev = math.sqrt(_dist2(nodes, i - 1, i))
+        l_next = math.sqrt(_dist2(nodes, i + 1, i))
+        for a in range(3):
+            e_prev[a] = (nodes[i - 1, a] - nodes[i, a]) / l_prev
+            e_next[a] = (nodes[i + 1, a] - nodes[i, a]) / l_next
+            along[a] = e_next[a] - e_prev[a]
+        t_mean = 0.5 * (tension[i - 1] + tension[i])
+        n = normals[s]
+        across[0] = n[1] * along[2] - n[2] * along[1]  # normal x along
+        across[1] = n[2] * along[0] - n[0] * along[2]
+        across[2] = n[0] * along[1] - n[1] * along[0]
+        norm = max(math.sqrt(across[0] ** 2 + across[1] ** 2 + across[2] ** 2), 1e-12)
+        f_n_signed, f_t = 0.0, 0.0  # the pull's parts along the normal and across the belt
+        for a in range(3):
+            across[a] /= norm
+            pull = t_mean * (e_prev[a] + e_next[a])
+            f_n_signed += pull * n[a]
+            f_t += pull * across[a]
+        excess = abs(f_t) - mu * max(-f_n_signed, 0.0)
+        k_t = t_mean * (1.0 / l_prev + 1.0 / l_next)
+        if excess > 0.0 and k_t > 0.0:
+            step = min(excess / k_t, MAX_SLIDE_M)
+            sign = 1.0 if f_t > 0.0 else -1.0
+            for a in range(3):
+                move[s, a] = step * sign * across[a]
+    return move
+
+
+@njit(cache=True)
+def _dist2(nodes: np.ndarray, i: int, j: int) -> float:
+    dx, dy, dz = nodes[i, 0] - nodes[j, 0], nodes[i, 1] - nodes[j, 1], nodes[i, 2] - nodes[j, 2]
+    return dx * dx + dy * dy + dz * dz
+
+
+@njit(cache=True)
+def on_links(
+    local: np.ndarray,
+    local_normal: np.ndarray,
+    body: np.ndarray,
+    link_of: np.ndarray,
+    link_pos: np.ndarray,
+    link_rot: np.ndarray,
+    out: np.ndarray,
+) -> np.ndarray:
+    """World positions of the body nodes body (rows of local, link frame) written into out, and
+    their world normals (k, 3) returned: node s lies on link link_of[s], whose pose is
+    link_pos[link_of[s]] (3,), link_rot[link_of[s]] (3, 3)."""
+    normals = np.empty((body.shape[0], 3))
+    for s in range(body.shape[0]):
+        i, k = body[s], link_of[s]
+        for a in range(3):
+            p, q = 0.0, 0.0
+            for b in range(3):
+                p += local[i, b] * link_rot[k, a, b]
+                q += local_normal[s, b] * link_rot[k, a, b]
+            out[i, a] = link_pos[k, a] + p
+            normals[s, a] = q
+    return normals

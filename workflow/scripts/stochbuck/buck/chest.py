@@ -21,9 +21,11 @@ Not yet two-way: airbag, rim and door contacts are computed on the rigid contact
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..ribcage.loads import PointLoads
 from .belt_path import ellipsoid_surface
@@ -85,20 +87,6 @@ class CoupledChest:
         self._v_prev = None
         self.deflection_m = 0.0
 
-    def _footprints(self, points_th: np.ndarray, normals_th: np.ndarray):
-        """Belt node / bearing point pairs under each node's footprint (front skin nodes, then
-        clavicle points): (node, bearing point) indices and the point's area under the belt
-        (cone-weighted)."""
-        rel = self._bearing_skin0[None] - points_th[:, None]  # (k, n_bearing, 3)
-        along = np.einsum("knj,kj->kn", rel, normals_th)
-        dist = np.sqrt(np.maximum(np.einsum("knj,knj->kn", rel, rel) - along**2, 0.0))
-        facing = normals_th @ self._bearing_normal.T > 0.3
-        within = (dist < BELT_FOOTPRINT_M) & facing & (np.abs(along) < FOOTPRINT_DEPTH_M)
-        # above the jugular notch the belt bears on the clavicle, not on the chest wall
-        within[points_th[:, 2] > self.notch_z, : len(self.front)] = False
-        i, j = np.nonzero(within)
-        return i, j, self._bearing_area[j] * (1.0 - dist[i, j] / BELT_FOOTPRINT_M)
-
     def _update_contact(self, pts: np.ndarray, nrm: np.ndarray) -> None:
         """Each belt node's share of its pressing force on the skin nodes under its footprint
         (cone-weighted areas over a whole footprint's: a node at the cage's edge passes only the
@@ -108,9 +96,13 @@ class CoupledChest:
         1.0-1.2 footprints on the chest's front and up to 1.5 in the PMHS sled runs, and more
         than one would hand the ribs more force than the webbing presses with (and move the
         node by more than the skin under it)."""
-        i, j, area = self._footprints(pts, nrm)
-        bearing = np.zeros((len(pts), len(self._bearing_area)))
-        bearing[i, j] = area / self._full
+        pts = np.ascontiguousarray(pts)
+        nrm = np.ascontiguousarray(nrm)
+        bearing = footprint_shares(
+            pts, nrm, self._bearing_skin0, self._bearing_normal, self._bearing_area,
+            len(self.front), self.notch_z,
+        )  # fmt: skip
+        bearing /= self._full
         bearing /= np.maximum(bearing.sum(axis=1), 1.0)[:, None]
         n_front = len(self.front)
         share = bearing[:, n_front:] @ self._clavicle_nodes
@@ -244,3 +236,33 @@ def table_top_secant_n_per_mm(cage, path_th_m: np.ndarray, semi_m: np.ndarray, f
     node_f = chest.share.T @ (-(force_n / len(path_th_m)) * normals)
     result = cage.solve_static(node_f)
     return force_n / result.chest_deflection_mm, result.chest_deflection_mm
+
+
+@njit(cache=True)
+def footprint_shares(points, normals, skin0, skin_normal, area, n_front, notch_z):
+    """(k, n_bearing) cone-weighted skin area of every bearing point under each belt node's
+    footprint (points, outward normals (k, 3), cage frame): the point lies within
+    BELT_FOOTPRINT_M of the node across its normal and within FOOTPRINT_DEPTH_M along it, and
+    faces the same way (normals' dot > 0.3). Above the jugular notch the belt bears on the
+    clavicle points (index >= n_front), not on the chest wall."""
+    k, n = points.shape[0], skin0.shape[0]
+    out = np.zeros((k, n))
+    for i in range(k):
+        above_notch = points[i, 2] > notch_z
+        for j in range(n):
+            if j < n_front and above_notch:
+                continue
+            facing = 0.0
+            along = 0.0
+            rel2 = 0.0
+            for a in range(3):
+                rel = skin0[j, a] - points[i, a]
+                along += rel * normals[i, a]
+                rel2 += rel * rel
+                facing += normals[i, a] * skin_normal[j, a]
+            if facing <= 0.3 or abs(along) >= FOOTPRINT_DEPTH_M:
+                continue
+            dist = math.sqrt(max(rel2 - along * along, 0.0))
+            if dist < BELT_FOOTPRINT_M:
+                out[i, j] = area[j] * (1.0 - dist / BELT_FOOTPRINT_M)
+    return out

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .world import MM, cross, matrix_from_quat
 
@@ -130,28 +131,76 @@ class _Pad:
         """Normal force (N), its centre of pressure and the deepest crush (m) of the foam on
         surface samples (world), updating the crush state; (0, None, 0) when no sample is beyond
         the face."""
-        crush = (face_point - points) @ normal
-        near = np.flatnonzero(crush > 0.0)  # the rest of the work on those beyond the face
-        points, normals, areas, crush = points[near], normals[near], areas[near], crush[near]
-        rel = points - centre
-        u, v = rel @ rot[:, 0], rel @ rot[:, 2]
-        on = (normals @ normal < 0.0) & (np.abs(u) < self.half[0]) & (np.abs(v) < self.half[2])
-        if not on.any():
-            return 0.0, None, 0.0
-        c = crush[on]
-        iu = np.clip(((u[on] + self.half[0]) / CELL_M).astype(int), 0, self.cells[0] - 1)
-        iv = np.clip(((v[on] + self.half[2]) / CELL_M).astype(int), 0, self.cells[1] - 1)
-        # a cell's set: how far its deepest crush now lies above the deepest crush it has had;
-        # every point of the cell unloads by that much (the cell's depth profile is the body's)
-        now = np.zeros_like(self.max_crush)
-        np.maximum.at(now, (iu, iv), c)
-        set_m = np.maximum(self.max_crush[iu, iv] - now[iu, iv], 0.0)
-        np.maximum(self.max_crush, now, out=self.max_crush)
-        f = self.law.stress_pa(c, c + set_m) * areas[on] * -(normals[on] @ normal)
-        total = float(f.sum())
+        law = self.law
+        total, point, deepest = _press_foam(
+            np.ascontiguousarray(points), np.ascontiguousarray(normals), areas,
+            centre, rot, face_point, normal, self.half, self.max_crush,
+            law.modulus_pa_per_m, law.plateau_pa, law.stroke_m, law.panel_pa_per_m,
+        )  # fmt: skip
         if total <= 0.0:
             return 0.0, None, 0.0
-        return total, f @ points[on] / total, float(c.max())
+        return total, point, deepest
+
+
+@njit(cache=True)
+def _foam_loading_pa(c, modulus, plateau, stroke, panel):
+    """FoamLaw.loading_pa for one crush (m)."""
+    c = max(c, 0.0)
+    return min(modulus * c, plateau) + panel * max(c - stroke, 0.0)
+
+
+@njit(cache=True)
+def _press_foam(
+    points, normals, areas, centre, rot, face_point, normal, half, max_crush,
+    modulus, plateau, stroke, panel,
+):  # fmt: skip
+    """_Pad.press's arithmetic: the samples beyond the face and over it (facing it) crush the
+    foam by their depth; a cell of the crush state unloads every sample in it by how far its
+    deepest crush now lies above the deepest it has had (the cell's depth profile is the
+    body's), and the state keeps the deeper of the two (max_crush is updated in place).
+    Returns the normal force, its centre of pressure and the deepest crush."""
+    n = points.shape[0]
+    cu, cv = max_crush.shape
+    crush = np.zeros(n)
+    iu = np.zeros(n, dtype=np.int64)
+    iv = np.zeros(n, dtype=np.int64)
+    on = np.zeros(n, dtype=np.bool_)
+    now = np.zeros_like(max_crush)
+    for s in range(n):
+        c, u, v, facing = 0.0, 0.0, 0.0, 0.0
+        for a in range(3):
+            c += (face_point[a] - points[s, a]) * normal[a]
+            rel = points[s, a] - centre[a]
+            u += rel * rot[a, 0]
+            v += rel * rot[a, 2]
+            facing += normals[s, a] * normal[a]
+        if c <= 0.0 or facing >= 0.0 or abs(u) >= half[0] or abs(v) >= half[2]:
+            continue
+        on[s], crush[s] = True, c
+        iu[s] = min(max(int((u + half[0]) / CELL_M), 0), cu - 1)
+        iv[s] = min(max(int((v + half[2]) / CELL_M), 0), cv - 1)
+        now[iu[s], iv[s]] = max(now[iu[s], iv[s]], c)
+    total, deepest = 0.0, 0.0
+    moment = np.zeros(3)
+    for s in range(n):
+        if not on[s]:
+            continue
+        c = crush[s]
+        c_max = c + max(max_crush[iu[s], iv[s]] - now[iu[s], iv[s]], 0.0)
+        unload = _foam_loading_pa(c_max, modulus, plateau, stroke, panel) - modulus * (c_max - c)
+        stress = max(min(_foam_loading_pa(c, modulus, plateau, stroke, panel), unload), 0.0)
+        cos = -(normals[s, 0] * normal[0] + normals[s, 1] * normal[1] + normals[s, 2] * normal[2])
+        f = stress * areas[s] * cos
+        total += f
+        for a in range(3):
+            moment[a] += f * points[s, a]
+        deepest = max(deepest, c)
+    for i in range(cu):
+        for j in range(cv):
+            max_crush[i, j] = max(max_crush[i, j], now[i, j])
+    if total <= 0.0:
+        return 0.0, moment, 0.0
+    return total, moment / total, deepest
 
 
 class SidePads:

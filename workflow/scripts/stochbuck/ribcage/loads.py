@@ -24,9 +24,11 @@ bearing on the shoulder), and the applied resultant force and moment about the t
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 from scipy.linalg.lapack import dgtsv as gtsv
 
 from .geometry import CageGeometry
@@ -67,11 +69,17 @@ def no_load(n_nodes: int) -> LoadResult:
     return LoadResult(np.zeros((n_nodes, 3)))
 
 
+@njit(cache=True)
 def moment_sum(points: np.ndarray, forces: np.ndarray) -> np.ndarray:
-    """sum_i points_i x forces_i (as dot products: much cheaper than np.cross on small arrays)."""
-    x, y, z = points.T
-    fx, fy, fz = forces.T
-    return np.array([y @ fz - z @ fy, z @ fx - x @ fz, x @ fy - y @ fx])
+    """sum_i points_i x forces_i, (k, 3) each (a compiled loop: called several times a step)."""
+    mx, my, mz = 0.0, 0.0, 0.0
+    for i in range(points.shape[0]):
+        x, y, z = points[i, 0], points[i, 1], points[i, 2]
+        fx, fy, fz = forces[i, 0], forces[i, 1], forces[i, 2]
+        mx += y * fz - z * fy
+        my += z * fx - x * fz
+        mz += x * fy - y * fx
+    return np.array([mx, my, mz])
 
 
 def _finish(forces, positions, direct_force=None, direct_moment=None, stiffness=None) -> LoadResult:
@@ -581,63 +589,64 @@ def spread_point_forces(geom, skin, points, forces, radius_m, footprint=False):
     """Node forces (n, 3) of point forces (k, 3) at points (k, 3) spread over the skin points
     (n, 3), and the (k,) share of each force that found no skin (see point_loads): 1 for a
     force that missed, for a pad footprint only partly on the skin the part off it, else 0.
-
-    The coupled cage calls this every step: the distances of all points to all skin points come out
-    of one pass, by coordinate ((k, n) arrays; numpy is slow on a trailing axis of 3), and zero
-    forces are skipped (they neither load the skin nor miss it). The rest stays per point, in
-    the original order and with the same numpy calls, so the node forces are bit-for-bit those
-    of a loop over the points (a spread at the edge of its radius amplifies last-bit changes). That is why
-    the facing test is one matrix-vector product per point over all nodes: BLAS rounds a
-    matrix-matrix product, or one over a subset of the rows, differently, and the sign decides
-    whether a node takes load.
-    """
-    node_forces = np.zeros((len(skin), 3))
-    off_skin = np.zeros(len(points))
-    active = forces.any(axis=1).nonzero()[0]  # (1-d .nonzero(): np.flatnonzero's overhead)
-    if not len(active):
-        return node_forces, off_skin
-    p, f = points[active], forces[active]
-    if footprint:
-        dist, facing = _footprint_distances(geom, skin, p, f, radius_m)
-        within = (dist < radius_m) & facing
-    else:
-        # (a - b)^2 summed x, y, z in turn: what np.linalg.norm(skin - point, axis=1) does
-        dx = skin[:, 0] - p[:, 0, None]
-        dy = skin[:, 1] - p[:, 1, None]
-        dz = skin[:, 2] - p[:, 2, None]
-        dist = np.sqrt(dx * dx + dy * dy + dz * dz)
-        within = dist < radius_m  # the facing test follows only for points with skin in reach
-    off_skin[active] = 1.0  # until a point finds skin
+    The coupled cage calls this every step, so the loops are compiled (_spread)."""
     full_weight = FULL_FOOTPRINT_COVERAGE * np.pi * radius_m**2 / 3.0  # of the cone kernel
-    for i in within.any(axis=1).nonzero()[0]:
-        # skin the force pushes into
-        idx = (within[i] if footprint else within[i] & (geom.normal @ f[i] < 0.0)).nonzero()[0]
-        if len(idx):
-            off_skin[active[i]] = 0.0
-            w = geom.area_m2[idx] * (1.0 - dist[i][idx] / radius_m)
-            total = np.add.reduce(w)  # w.sum(), less overhead
-            if footprint and total < full_weight:
-                off_skin[active[i]] = 1.0 - total / full_weight
-                total = full_weight
-            node_forces[idx] += (w / total)[:, None] * f[i]
+    return _spread(
+        np.ascontiguousarray(skin), geom.normal, geom.area_m2, np.ascontiguousarray(points),
+        np.ascontiguousarray(forces), float(radius_m), bool(footprint), full_weight,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _spread(skin, normal, area, points, forces, radius_m, footprint, full_weight):
+    """spread_point_forces' loops. A point force loads the skin within radius_m of its point
+    (footprint: of its line of action) whose outward normal it pushes against; a pad's footprint
+    loads only the first skin layer it meets along its line (within radius_m of the most
+    upstream facing skin point: the far side of the chest is excluded), and one that reaches
+    past the cage's edge loads the ribs with the part of it on the skin only."""
+    n = skin.shape[0]
+    node_forces = np.zeros((n, 3))
+    off_skin = np.zeros(points.shape[0])
+    dist = np.empty(n)
+    along = np.empty(n)
+    take = np.zeros(n, dtype=np.bool_)
+    for i in range(points.shape[0]):
+        f = forces[i]
+        if f[0] == 0.0 and f[1] == 0.0 and f[2] == 0.0:
+            continue  # a zero force neither loads the skin nor misses it
+        f_norm = math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+        first_along = np.inf
+        for j in range(n):
+            rel = skin[j] - points[i]
+            take[j] = normal[j, 0] * f[0] + normal[j, 1] * f[1] + normal[j, 2] * f[2] < 0.0
+            if footprint:
+                a = (rel[0] * f[0] + rel[1] * f[1] + rel[2] * f[2]) / f_norm
+                d2 = 0.0
+                for c in range(3):
+                    perp = rel[c] - a * f[c] / f_norm
+                    d2 += perp * perp
+                along[j] = a
+                dist[j] = math.sqrt(d2)
+                if take[j] and dist[j] < radius_m:
+                    first_along = min(first_along, a)
+            else:
+                dist[j] = math.sqrt(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2])
+        total = 0.0
+        for j in range(n):
+            take[j] = take[j] and dist[j] < radius_m
+            if footprint:
+                take[j] = take[j] and along[j] <= first_along + radius_m
+            if take[j]:
+                total += area[j] * (1.0 - dist[j] / radius_m)
+        if total == 0.0:
+            off_skin[i] = 1.0
+            continue
+        if footprint and total < full_weight:
+            off_skin[i] = 1.0 - total / full_weight
+            total = full_weight
+        for j in range(n):
+            if take[j]:
+                w = area[j] * (1.0 - dist[j] / radius_m) / total
+                for c in range(3):
+                    node_forces[j, c] += w * f[c]
     return node_forces, off_skin
-
-
-def _footprint_distances(geom, skin, points, forces, radius_m):
-    """Distance of every skin point from each force's line of action and which skin each pad
-    loads (facing it, and not beyond the first skin layer it meets): (k, n) each."""
-    dist, facing = [], []
-    for point, f in zip(points, forces):
-        rel = skin - point
-        face = geom.normal @ f < 0.0
-        u = f / np.linalg.norm(f)
-        along = rel @ u
-        rel = rel - np.outer(along, u)
-        # the pad stops at the first skin it meets: only skin within radius_m (a curved flank's
-        # depth under the pad) of the most upstream facing point takes the load
-        first = (np.linalg.norm(rel, axis=1) < radius_m) & face
-        if np.any(first):
-            face &= along <= along[first].min() + radius_m
-        dist.append(np.linalg.norm(rel, axis=1))
-        facing.append(face)
-    return np.array(dist), np.array(facing)

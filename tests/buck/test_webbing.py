@@ -1,0 +1,70 @@
+"""The compiled per-step loops (buck/webbing.py, the loads' spreading and moment sums): the
+physics they carry, checked on small cases with known answers."""
+
+import math
+
+import numpy as np
+
+from stochbuck.buck import webbing
+from stochbuck.ribcage.loads import moment_sum
+
+EA_N = 10.0e3 / 0.08  # webbing: 8 % strain at 10 kN
+
+
+def _ring_chain(wrap_deg: float) -> np.ndarray:
+    """Three nodes: an anchor, a ring at the origin and an anchor 0.3 m away, the webbing
+    turning by (180 - wrap_deg) degrees at the ring, i.e. wrapping it by wrap_deg."""
+    turn = math.radians(180.0 - wrap_deg)
+    far = [-0.3 * math.cos(turn), 0.3 * math.sin(turn), 0.0]
+    return np.array([[-0.3, 0.0, 0.0], [0.0, 0.0, 0.0], far])
+
+
+def _slipped_tensions(mu: float, wrap_deg: float) -> np.ndarray:
+    """Tensions after the webbing settled through the ring: segment 0 pre-stretched to 4 kN,
+    segment 1 to 1 kN, stepped until nothing slips (no damping)."""
+    nodes = _ring_chain(wrap_deg)
+    length, unit = webbing.segments(nodes)
+    u = length / (1.0 + np.array([4000.0, 1000.0]) / EA_N)
+    strain_prev = length / u - 1.0
+    for _ in range(50):
+        tension, _ = webbing.webbing_step(
+            length, unit, u, strain_prev, np.array([mu]), EA_N, 0.0, 2e-4
+        )
+    return tension
+
+
+def test_webbing_slides_through_a_ring_until_the_capstan_limit_holds():
+    """Capstan law at a ring wrapped by 90 deg: with mu = 0.2 the tight side holds at most
+    exp(0.2 pi / 2) = 1.369 times the slack side (4 kN against 1 kN before). Measured: 1.345
+    (a slip step is linearised in the segments' stiffness, so it slides a little past the
+    limit, into the cone where friction holds). Without friction both sides end equal, at
+    about the mean tension: the slid webbing length is kept."""
+    tension = _slipped_tensions(0.2, 90.0)
+    ratio = tension[0] / tension[1]
+    limit = math.exp(0.2 * math.pi / 2.0)
+    assert 0.97 * limit < ratio <= limit * (1.0 + 1e-9)
+    frictionless = _slipped_tensions(0.0, 90.0)
+    assert abs(frictionless[0] - frictionless[1]) < 1.0  # N
+    assert 2400.0 < frictionless[0] < 2600.0  # about the mean: the slid length is conserved
+
+
+def test_webbing_node_forces_balance_and_pull_along_the_segments():
+    """The chain's node forces are internal: they sum to zero, and an end node is pulled
+    along its segment by that segment's tension."""
+    nodes = np.array([[0.0, 0.0, 0.0], [0.2, 0.05, 0.0], [0.35, 0.2, 0.1], [0.5, 0.2, 0.3]])
+    length, unit = webbing.segments(nodes)
+    u = 0.99 * length
+    tension, forces = webbing.webbing_step(
+        length, unit, u, length / u - 1.0, np.array([1.0, 1.0]), EA_N, 0.0, 2e-4
+    )
+    assert np.abs(forces.sum(axis=0)).max() < 1e-9
+    np.testing.assert_allclose(forces[0], tension[0] * unit[0], rtol=1e-12)
+    np.testing.assert_allclose(forces[-1], -tension[-1] * unit[-1], rtol=1e-12)
+
+
+def test_moment_sum_is_the_sum_of_cross_products():
+    rng = np.random.default_rng(3)
+    points, forces = rng.normal(size=(7, 3)), rng.normal(size=(7, 3))
+    np.testing.assert_allclose(
+        moment_sum(points, forces), np.cross(points, forces).sum(axis=0), rtol=1e-12
+    )

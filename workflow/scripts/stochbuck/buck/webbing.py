@@ -1,0 +1,130 @@
+"""The webbing chain's per-step arithmetic in compiled loops (numba): segment geometry, slip
+through the routing nodes by the capstan law, segment tensions and node forces.
+
+The chain has ~20 segments and is updated every 0.2 ms step; as Python loops this arithmetic
+cost ~0.5 ms per step, as numpy calls more (per-call overhead). The loops are sequential
+Gauss-Seidel sweeps along the belt, so they stay loops; the order of every operation is the
+one the Python version had, so the results are the same to the last bit. belt.py holds the
+physics and the spool law; this module only the arithmetic it repeats.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# up to three slip sweeps along the belt per step (a sweep without slip ends them)
+SLIP_SWEEPS = 3
+
+
+@njit(cache=True)
+def segments(nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Length (n-1,) and unit vector (n-1, 3) of every segment between the nodes (n, 3)."""
+    n_seg = nodes.shape[0] - 1
+    length = np.empty(n_seg)
+    unit = np.empty((n_seg, 3))
+    for i in range(n_seg):
+        dx = nodes[i + 1, 0] - nodes[i, 0]
+        dy = nodes[i + 1, 1] - nodes[i, 1]
+        dz = nodes[i + 1, 2] - nodes[i, 2]
+        seg = math.sqrt(dx * dx + dy * dy + dz * dz)
+        length[i] = seg
+        unit[i, 0] = dx / seg
+        unit[i, 1] = dy / seg
+        unit[i, 2] = dz / seg
+    return length, unit
+
+
+@njit(cache=True)
+def _capstan_factors(unit: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """exp(mu theta) at every slip node, theta the wrap angle between its two segments."""
+    out = np.empty(mu.shape[0])
+    for j in range(mu.shape[0]):
+        cw = -(
+            unit[j, 0] * unit[j + 1, 0] + unit[j, 1] * unit[j + 1, 1] + unit[j, 2] * unit[j + 1, 2]
+        )
+        out[j] = math.exp(mu[j] * (math.pi - math.acos(max(-1.0, min(1.0, cw)))))
+    return out
+
+
+@njit(cache=True)
+def _slip(length: np.ndarray, capstan: np.ndarray, u: np.ndarray, ea: float) -> None:
+    """Webbing slides through the slip nodes where the capstan limit is exceeded, moving
+    unstretched length u (in place) between neighbouring segments."""
+    for _ in range(SLIP_SWEEPS):
+        slipped = False
+        for j in range(length.shape[0] - 1):
+            ua, ub = u[j], u[j + 1]
+            sa, sb = length[j] - ua, length[j + 1] - ub
+            ta = ea * sa / ua if sa > 0.0 else 0.0
+            tb = ea * sb / ub if sb > 0.0 else 0.0
+            ka, kb = ea / ua, ea / ub
+            e = capstan[j]
+            if ta > e * tb:  # webbing slides into segment j
+                d = (ta - e * tb) / (ka + e * kb)
+            elif tb > e * ta:
+                d = -(tb - e * ta) / (kb + e * ka)
+            else:
+                continue
+            d = max(-0.5 * ua, min(0.5 * ub, d))
+            u[j] = ua + d
+            u[j + 1] = ub - d
+            slipped = True
+        if not slipped:  # a sweep without slip leaves nothing for the next one to do
+            break
+
+
+@njit(cache=True)
+def _tensions(
+    length: np.ndarray, u: np.ndarray, strain_prev: np.ndarray, ea: float, tau: float, dt: float
+) -> np.ndarray:
+    """Elastic plus strain-rate-damping tension of every segment (taut only); strain_prev is
+    updated in place. The spool segment (0) has no damping: the retractor law sets its force;
+    elsewhere damping is bounded by the elastic force so a sudden slip cannot spike it."""
+    n_seg = length.shape[0]
+    tension = np.zeros(n_seg)
+    inv_dt = 1.0 / dt
+    for i in range(n_seg):
+        stretch = length[i] - u[i]
+        strain = stretch / u[i]
+        rate = (strain - strain_prev[i]) * inv_dt
+        strain_prev[i] = strain
+        if stretch <= 0.0:
+            continue
+        t_el = ea * strain
+        damp = 0.0 if i == 0 else max(-t_el, min(0.5 * t_el, ea * tau * rate))
+        tension[i] = max(t_el + damp, 0.0)
+    return tension
+
+
+@njit(cache=True)
+def _node_forces(tension: np.ndarray, unit: np.ndarray) -> np.ndarray:
+    """Force (n, 3) on each node from the tensions of its two segments."""
+    n_seg = tension.shape[0]
+    forces = np.zeros((n_seg + 1, 3))
+    for i in range(n_seg):
+        for d in range(3):
+            f = tension[i] * unit[i, d]
+            forces[i, d] += f
+            forces[i + 1, d] -= f
+    return forces
+
+
+@njit(cache=True)
+def webbing_step(
+    length: np.ndarray,
+    unit: np.ndarray,
+    u: np.ndarray,
+    strain_prev: np.ndarray,
+    mu: np.ndarray,
+    ea: float,
+    tau: float,
+    dt: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Slip, then tensions (n-1,) and node forces (n, 3) of the chain; u and strain_prev are
+    updated in place (mu: friction at the slip nodes 1..n-2)."""
+    _slip(length, _capstan_factors(unit, mu), u, ea)
+    tension = _tensions(length, u, strain_prev, ea, tau, dt)
+    return tension, _node_forces(tension, unit)
