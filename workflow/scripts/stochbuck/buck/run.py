@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from threadpoolctl import threadpool_limits
 
 from ..config.catalogue import load_parameter_catalogue
 from ..ribcage.loads import moment_sum
@@ -363,14 +364,18 @@ def run_sample(
     client = client or new_client()
     peaks = _peaks_template(int(sample.get("sample", 0)))
     try:
-        sim = Simulation(
-            client, buck_config, sample, pulse_basis, with_pulse, stop_at_s, settle, motion,
-            rib_cage, frontal_cage,
-        )  # fmt: skip
-        status = sim.run()
-        if image_path is not None:
-            sim.render(image_path)
-        result = sim.result(peaks, status)
+        # BLAS on one thread: a threaded BLAS splits even small products by its thread count, so
+        # a run's last digits (1e-9) followed the environment (a snakemake job has one thread,
+        # a Python session all cores); on one thread a sample gives the same bits everywhere
+        with threadpool_limits(limits=1, user_api="blas"):
+            sim = Simulation(
+                client, buck_config, sample, pulse_basis, with_pulse, stop_at_s, settle, motion,
+                rib_cage, frontal_cage,
+            )  # fmt: skip
+            status = sim.run()
+            if image_path is not None:
+                sim.render(image_path)
+            result = sim.result(peaks, status)
     finally:
         if own_client:
             client.disconnect()
