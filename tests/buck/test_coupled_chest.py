@@ -195,3 +195,19 @@ def test_a_belt_on_the_clavicle_loads_the_manubrium_by_the_beam_share(repo):
     assert chest.share[1].sum() < 0.1
     node_f = chest.share[:1].T @ (-1000.0 * skin.normals[[middle]])
     assert 2.0 < cage.solve_static(node_f).chest_deflection_mm < 6.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="#17, open: nominal 50 km/h, -30 deg: at 88 ms the upper shoulder belt force jumps to "
+    "7.0 kN for one 1 ms record, 2.7 kN above the mean of its neighbours (4.0 and 4.6 kN; the "
+    "next largest spike is 1.3 kN); the belt node below the jugular notch moves 8 mm outwards "
+    "and back (the belt footprint's hard edges in buck/chest.py, docs/buck.md 'Limitations')",
+)
+def test_the_shoulder_belt_force_has_no_one_record_spikes(catalogue, cfg, basis, cage):
+    """A webbing tension follows the occupant's motion: no 1 ms record of the upper shoulder
+    belt force stands more than 1 kN above the mean of the records either side of it."""
+    result = run_sample(cell_sample(catalogue, 50.0, -30.0), cfg, basis, rib_cage=cage)
+    force_kn = result.histories["shoulder_belt_n"] / 1e3
+    spike_kn = force_kn[1:-1] - 0.5 * (force_kn[:-2] + force_kn[2:])
+    assert spike_kn.max() < 1.0
