@@ -22,7 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, vectorize
 
 from .world import MM, cross, matrix_from_quat
 
@@ -94,16 +94,18 @@ class FoamLaw:
 
     def loading_pa(self, crush_m):
         """Stress on first loading: elastic, the plateau, then the panel past the stroke."""
-        c = np.maximum(np.asarray(crush_m, float), 0.0)
-        stress = np.minimum(self.modulus_pa_per_m * c, self.plateau_pa)
-        return stress + self.panel_pa_per_m * np.maximum(c - self.stroke_m, 0.0)
+        return foam_loading_pa(
+            np.asarray(crush_m, float), self.modulus_pa_per_m, self.plateau_pa, self.stroke_m,
+            self.panel_pa_per_m,
+        )  # fmt: skip
 
     def stress_pa(self, crush_m, max_crush_m):
         """Stress at crush_m after a deepest crush of max_crush_m (>= crush_m once updated):
         below it the foam unloads along its elastic slope from the loading curve."""
-        c, c_max = np.asarray(crush_m, float), np.asarray(max_crush_m, float)
-        unload = self.loading_pa(c_max) - self.modulus_pa_per_m * (c_max - c)
-        return np.maximum(np.minimum(self.loading_pa(c), unload), 0.0)
+        return foam_stress_pa(
+            np.asarray(crush_m, float), np.asarray(max_crush_m, float), self.modulus_pa_per_m,
+            self.plateau_pa, self.stroke_m, self.panel_pa_per_m,
+        )  # fmt: skip
 
     def energy_to_bottoming_j_per_m2(self) -> float:
         """Energy per pressed area the foam absorbs before the inner panel is met."""
@@ -142,11 +144,25 @@ class _Pad:
         return total, point, deepest
 
 
-@njit(cache=True)
-def _foam_loading_pa(c, modulus, plateau, stroke, panel):
-    """FoamLaw.loading_pa for one crush (m)."""
+# The foam law, one crush at a time: compiled ufuncs, called on arrays by FoamLaw and on single
+# samples inside _press_foam, so the pads and the law's own tests use the same arithmetic.
+_F8 = "float64(float64, float64, float64, float64, float64)"
+
+
+@vectorize([_F8], cache=True)
+def foam_loading_pa(c, modulus, plateau, stroke, panel):
+    """Stress (Pa) on first loading at crush c (m): elastic slope modulus (Pa/m) up to the
+    plateau, then the panel's slope past the stroke."""
     c = max(c, 0.0)
     return min(modulus * c, plateau) + panel * max(c - stroke, 0.0)
+
+
+@vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)
+def foam_stress_pa(c, c_max, modulus, plateau, stroke, panel):
+    """Stress (Pa) at crush c after a deepest crush c_max: the loading curve, or below c_max the
+    elastic unloading line from it, never tensile."""
+    unload = foam_loading_pa(c_max, modulus, plateau, stroke, panel) - modulus * (c_max - c)
+    return max(min(foam_loading_pa(c, modulus, plateau, stroke, panel), unload), 0.0)
 
 
 @njit(cache=True)
@@ -187,8 +203,7 @@ def _press_foam(
             continue
         c = crush[s]
         c_max = c + max(max_crush[iu[s], iv[s]] - now[iu[s], iv[s]], 0.0)
-        unload = _foam_loading_pa(c_max, modulus, plateau, stroke, panel) - modulus * (c_max - c)
-        stress = max(min(_foam_loading_pa(c, modulus, plateau, stroke, panel), unload), 0.0)
+        stress = foam_stress_pa(c, c_max, modulus, plateau, stroke, panel)
         cos = -(normals[s, 0] * normal[0] + normals[s, 1] * normal[1] + normals[s, 2] * normal[2])
         f = stress * areas[s] * cos
         total += f
