@@ -78,6 +78,18 @@ def p_at_least_3_of(p_rib: np.ndarray) -> np.ndarray:
     return 1.0 - at_most_2
 
 
+def assert_committed_pulse_basis_regenerated(workdir) -> None:
+    """The committed default pulse basis is what the pulse phase regenerates: the same source
+    line and columns, and values equal to 1e-5 (a changed pulse model moves them by 1e-2 and
+    more; BLAS kernels of other CPUs move the higher eigenvectors by up to 1e-6)."""
+    regenerated = workdir / "results/pulse/pulse_basis.csv"
+    committed = REPO / "resources/pulse_basis_lumped_mass.csv"
+    assert regenerated.read_text().splitlines()[:2] == committed.read_text().splitlines()[:2]
+    basis_now, basis_committed = (pd.read_csv(f, comment="#") for f in (regenerated, committed))
+    assert basis_now.shape == basis_committed.shape
+    np.testing.assert_allclose(basis_now.to_numpy(), basis_committed.to_numpy(), rtol=0, atol=1e-5)
+
+
 def test_end_to_end_validate(finished_workdir):
     samples = pd.read_parquet(finished_workdir / "results/design/samples.parquet")
     assert len(samples) == 24
@@ -155,15 +167,7 @@ def test_end_to_end_validate(finished_workdir):
         "ip_intrusion_mm",
         "floor_intrusion_mm",
     }
-    # the committed default pulse basis is what the pulse phase regenerates: the same source
-    # line and columns, and values equal to 1e-5 (a changed pulse model moves them by 1e-2 and
-    # more; BLAS kernels of other CPUs move the higher eigenvectors by up to 1e-6)
-    regenerated = finished_workdir / "results/pulse/pulse_basis.csv"
-    committed = REPO / "resources/pulse_basis_lumped_mass.csv"
-    assert regenerated.read_text().splitlines()[:2] == committed.read_text().splitlines()[:2]
-    basis_now, basis_committed = (pd.read_csv(f, comment="#") for f in (regenerated, committed))
-    assert basis_now.shape == basis_committed.shape
-    np.testing.assert_allclose(basis_now.to_numpy(), basis_committed.to_numpy(), rtol=0, atol=1e-5)
+    assert_committed_pulse_basis_regenerated(finished_workdir)
     # nothing left to do after a complete run
     assert scheduled_rules(finished_workdir) == set()
 
