@@ -104,9 +104,10 @@ joints:
   # Rotational spring between the first rib segment and the spine, about the two axes normal to
   # the rib neck. The head and tubercle articulations together let a rib turn about its neck axis
   # (left free here) but hold the other two rotations about as firmly as the rib bends itself:
-  # chosen 65 N m/rad ~ EI/L of a 30 mm posterior rib segment; with it the deflection for 50 %
-  # any-fracture risk under belt loading comes near Kent et al. 2003 at age 30 (docs/ribcage.md).
-  costovertebral_stiffness_nm_per_rad: 65.0
+  # calibrated: the static diagonal belt's deflection at 50 % any-fracture risk at age 30 set to
+  # Kent et al. 2003's 35 % of chest depth (docs/calibration.md); of the order of EI/L of a
+  # 30 mm posterior rib segment (~ 65 N m/rad).
+  costovertebral_stiffness_nm_per_rad: 42.4
   # cartilage-to-sternum and costal-margin joints are pins (synovial sternocostal joints 2-7)
 
 soft_tissue:
@@ -137,11 +138,13 @@ soft_tissue:
   # (3.4 % of population runs fail the cage's check).
   abdominal_bottoming_onset_mm: 40.0
   abdominal_bottoming_n_per_m3: 3.0e+7
-  # The same support for every other chest-wall node once it is pushed in deeper than 30 % of
-  # the chest depth, where the compressed lungs leave the wall on the heart and great vessels
-  # (chosen: belted PMHS compress to 35-40 % of depth in severe sled tests; beyond that the
-  # linear cage alone would let a belt fold the lower sternal ribs in by more than 150 mm).
-  thoracic_bottoming_onset_mm: 69.0
+  # The same support for every other chest-wall node once it is pushed in deeper than 40 % of
+  # the 230 mm chest depth, where the compressed lungs leave the wall on the heart and great
+  # vessels. Chosen: not before the compressions PMHS reach under a diagonal belt (Kent et al.
+  # 2003: 35 % for 50 % risk of any fracture at age 30, 43 % for more than six; belted PMHS
+  # reach 35-40 % in severe sled tests); beyond it the linear cage alone would let a belt fold
+  # the lower sternal ribs in by more than 150 mm.
+  thoracic_bottoming_onset_mm: 92.0
   # Chest wall mass moving with the nodes (bone, intercostal muscle, part of the pectoral flesh);
   # the rigid thorax segment of the buck keeps the rest of the upper-trunk mass.
   areal_density_kg_per_m2: 8.0              # chosen: gives ~ 1.5 kg of chest wall in total
@@ -187,4 +190,4 @@ free_parameters:
     bounds: [0.0, 0.2]
   costovertebral_stiffness_scale:
     nominal: 1.0
-    bounds: [0.25, 2.5]      # from a near-pinned rib head (16 N m/rad) to beyond the rib's own EI/L
+    bounds: [0.25, 2.5]      # from a near-pinned rib head (11 N m/rad) to beyond the rib's own EI/L

@@ -263,28 +263,33 @@ class RibCage:
 
     # --- static -------------------------------------------------------------------------------------
 
-    def solve_static(self, loads, max_iterations: int = 60, tol_m: float = 1e-7) -> StaticResult:
-        """Static equilibrium K u = f(u) under `loads` (Newton steps with the loads' diagonal
-        contact stiffness). Leaves the cage at rest in that state and records its peaks."""
+    def solve_static(self, loads, max_iterations: int = 100, tol_m: float = 1e-7) -> StaticResult:
+        """Static equilibrium K u = f(u) + f_bottoming(u) under `loads`, so the static cage is the
+        one the dynamic step integrates. Newton steps with the diagonal tangent stiffness of the
+        contacts and the bottoming, each step halved until the residual falls (contact and
+        bottoming are piecewise linear: a full step can jump across a kink and back). Leaves the
+        cage at rest in that state and records its peaks."""
         net = self.network
-        free = self._free_nodes
         self._set_state(self._u, np.zeros(net.n_free))
         converged, it = False, 0
-        relax, last_norm = 1.0, np.inf
+        u = self._u
+        residual, tangent = self._static_residual(loads, u)
+        norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
-            load = self.evaluate_loads(loads)
-            residual = load.forces_n[free].reshape(-1) - net.stiffness @ self._u
-            norm = float(np.linalg.norm(residual))
-            if norm > last_norm:  # contact set flipping back and forth: take shorter steps
-                relax = max(0.5 * relax, 0.05)
-            last_norm = norm
-            stiff = load.stiffness_n_per_m
-            solver = net.static_solver(None if stiff is None else stiff[free].reshape(-1))
-            du = relax * solver.solve(residual)
-            self._set_state(self._u + du, self._v)
+            solver = net.static_solver(tangent if tangent.any() else None)
+            du = solver.solve(residual)
+            for _ in range(10):
+                trial, trial_tangent = self._static_residual(loads, u + du)
+                trial_norm = float(np.linalg.norm(trial))
+                if trial_norm < norm:
+                    break
+                du = 0.5 * du
+            u = u + du
+            residual, tangent, norm = trial, trial_tangent, trial_norm
             if np.max(np.abs(du)) < tol_m:
                 converged = True
                 break
+        self._set_state(u, self._v)
         self.last_load = self.evaluate_loads(loads)
         if self._check(self._u, self._v):
             self.status = self._check(self._u, self._v)
@@ -297,6 +302,32 @@ class RibCage:
             chest_deflection_mm=-self._mid_sternum_displacement()[0] * 1e3,
             load=self.last_load,
         )
+
+    def _static_residual(self, loads, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Out-of-balance force (free DOFs, N) at displacement u, and the diagonal of the contact
+        and bottoming tangent stiffness there (N/m). Leaves the cage in state u."""
+        self._set_state(u, self._v)
+        load = self.evaluate_loads(loads)
+        support_n, tangent = self._bottoming(u)
+        residual = load.forces_n[self._free_nodes].reshape(-1) + support_n
+        residual -= self.network.stiffness @ u
+        if load.stiffness_n_per_m is not None:
+            tangent = tangent + load.stiffness_n_per_m[self._free_nodes].reshape(-1)
+        return residual, tangent
+
+    def _bottoming(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The contents' push on nodes deeper than their bottoming onset (free-DOF forces, N) and
+        the diagonal of its tangent stiffness (N/m), as the dynamic step's kernel applies it."""
+        arr = self._arrays
+        force, diagonal = np.zeros_like(u), np.zeros_like(u)
+        excess = -np.einsum("ij,ij->i", u[arr.bottom_slots], arr.bottom_normal)
+        active = excess - arr.bottom_onset_m > 0.0
+        slots, normal = arr.bottom_slots[active], arr.bottom_normal[active]
+        k = arr.bottom_k[active]
+        push = k * (excess[active] - arr.bottom_onset_m[active])
+        np.add.at(force, slots, push[:, None] * normal)
+        np.add.at(diagonal, slots, k[:, None] * normal**2)
+        return force, diagonal
 
     # --- outputs ------------------------------------------------------------------------------------
 

@@ -299,13 +299,17 @@ def deflection_at_risk(
     def excess(level: float) -> float:
         return any_fracture_probability(solve(level).rib_strain, age_years, fit) - probability
 
-    # bracket: double the load until the risk is reached (or the chest is crushed flat)
+    # bracket: double the load until the risk is reached; nan if the chest is crushed flat or
+    # has bottomed out on its contents first (more load, no more sternal deflection)
     lo = 100.0 if case == "belt" else 0.002
     if excess(lo) > 0.0:
         return float("nan")
     hi = 2.0 * lo
     while excess(hi) < 0.0:
-        if solve(hi).deflection_mm > MAX_DEFLECTION_FRACTION * depth_mm:
+        deflection_mm = solve(hi).deflection_mm
+        if deflection_mm > MAX_DEFLECTION_FRACTION * depth_mm:
+            return float("nan")
+        if deflection_mm <= solve(lo).deflection_mm:
             return float("nan")
         lo, hi = hi, 2.0 * hi
     level = optimize.brentq(excess, lo, hi, xtol=1e-3 * lo)
