@@ -192,3 +192,23 @@ def test_point_force_off_the_skin_goes_to_the_thorax_and_sums_leave_the_parts_al
     np.testing.assert_array_equal(total.force_n, 2.0 * load.force_n)
     np.testing.assert_array_equal(load.forces_n, before[0])  # + copies, += adds in place
     np.testing.assert_array_equal(load.force_n, before[1])
+
+
+def test_the_static_solve_and_the_step_apply_the_same_bottoming(cage):
+    """The contents' support on nodes pushed past their onset is one force law: the static
+    solve's numpy form and the step kernel's give the same forces, and only nodes deeper than
+    their onset feel it."""
+    from stochbuck.ribcage.kernels import _add_bottoming
+
+    arrays = cage._arrays
+    rng = np.random.default_rng(3)
+    u = 0.06 * rng.normal(size=cage.network.n_free)
+    static_n, tangent = cage._bottoming(u)
+    step_n = np.zeros_like(u)
+    _add_bottoming(arrays, u, step_n)
+    np.testing.assert_allclose(static_n, step_n, rtol=1e-12, atol=1e-9)
+    assert static_n.any()
+    deep = -np.einsum("ij,ij->i", u[arrays.bottom_slots], arrays.bottom_normal)
+    shallow = arrays.bottom_slots[deep < arrays.bottom_onset_m]
+    assert not static_n[shallow].any() and not tangent[shallow].any()
+    assert (tangent >= 0.0).all()
