@@ -107,7 +107,7 @@ joints:
   # calibrated: the static diagonal belt's deflection at 50 % any-fracture risk at age 30 set to
   # Kent et al. 2003's 35 % of chest depth (docs/calibration.md); of the order of EI/L of a
   # 30 mm posterior rib segment (~ 65 N m/rad).
-  costovertebral_stiffness_nm_per_rad: 42.4
+  costovertebral_stiffness_nm_per_rad: 45.6
   # cartilage-to-sternum and costal-margin joints are pins (synovial sternocostal joints 2-7)
 
 soft_tissue:
@@ -145,6 +145,11 @@ soft_tissue:
   # reach 35-40 % in severe sled tests); beyond it the linear cage alone would let a belt fold
   # the lower sternal ribs in by more than 150 mm.
   thoracic_bottoming_onset_mm: 92.0
+  # ... at the mid-sternum; every other node's onset scales with its horizontal distance to the
+  # front of the vertebral bodies (at the thoracic inlet the manubrium has 85 mm of room, the
+  # mid-sternum 107, the xiphoid 138). Chosen: thoracic vertebral bodies ~ 25 mm deep (T4-T8)
+  # in front of the rib heads' posterolateral articulation (geometry.head_x_mm).
+  vertebral_front_x_mm: -30.0
   # Chest wall mass moving with the nodes (bone, intercostal muscle, part of the pectoral flesh);
   # the rigid thorax segment of the buck keeps the rest of the upper-trunk mass.
   areal_density_kg_per_m2: 8.0              # chosen: gives ~ 1.5 kg of chest wall in total

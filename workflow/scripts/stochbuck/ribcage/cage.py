@@ -19,7 +19,7 @@ from .kernels import (
     record_peaks,
 )
 from .loads import LoadResult, load_result, no_load
-from .network import Network, abdominal_nodes, build_network
+from .network import Network, bottoming_onset_m, build_network
 from .params import CageParams, build_params, read_config
 from .strain import StrainOperator, build_strain_operator
 
@@ -62,11 +62,7 @@ class RibCage:
         geom, params, net, strain = self.geometry, self.params, self.network, self.strain_operator
         # the costal arch on the abdominal contents; every other node on the thoracic contents
         # beyond their (deeper) onset, if one is set; no node at all without bottoming
-        onset = np.where(
-            abdominal_nodes(geom),
-            params.abdominal_bottoming_onset_m,
-            params.thoracic_bottoming_onset_m,
-        )
+        onset = bottoming_onset_m(geom, params)
         bottoming = params.abdominal_bottoming_n_per_m3 > 0.0
         nodes = np.flatnonzero(np.isfinite(onset) & ~geom.fixed & bottoming)
         k_indptr, k_indices, k_data = csr_arrays(net.stiffness)

@@ -363,6 +363,21 @@ def abdominal_nodes(geom: CageGeometry) -> np.ndarray:
     return (geom.x0_m[:, 2] < xiphisternal_z) & (geom.kind != STERNUM)
 
 
+def bottoming_onset_m(geom: CageGeometry, p: CageParams) -> np.ndarray:
+    """(n,) inward depth (m) past which each node rests on the contents: the abdominal onset on
+    the costal arch; elsewhere the thoracic onset at the mid-sternum, scaled by the node's room
+    to the front of the vertebral bodies (its horizontal distance to their mid-line front), so
+    the shallow thoracic inlet bottoms out sooner than the deep mid-chest."""
+    onset = np.full(geom.n_nodes, p.thoracic_bottoming_onset_m)
+    if np.isfinite(p.vertebral_front_x_m):
+        spine = np.array([p.vertebral_front_x_m, 0.0])
+        room = np.linalg.norm(geom.x0_m[:, :2] - spine, axis=1)
+        z = geom.x0_m[geom.sternum, 2]
+        mid_x = np.interp(-geom.mid_sternum_z_m, -z, geom.x0_m[geom.sternum, 0])
+        onset = onset * room / (mid_x - p.vertebral_front_x_m)
+    return np.where(abdominal_nodes(geom), p.abdominal_bottoming_onset_m, onset)
+
+
 def build_network(geom: CageGeometry, p: CageParams) -> Network:
     m = build_measures(geom, p)
     k = (

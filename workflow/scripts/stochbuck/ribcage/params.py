@@ -95,6 +95,9 @@ class CageParams:
     abdominal_bottoming_onset_m: float = 0.0
     abdominal_bottoming_n_per_m3: float = 0.0
     thoracic_bottoming_onset_m: float = float("inf")  # the same support for every other node
+    # x of the vertebral bodies' front: the thoracic onset is scaled by each node's room to it
+    # (nan: the same onset everywhere)
+    vertebral_front_x_m: float = float("nan")
 
 
 def read_config(source: str | Path | dict | None = None) -> dict:
@@ -286,6 +289,7 @@ def _soft_tissue(soft: dict, free: dict) -> dict:
         abdominal_bottoming_n_per_m3=float(soft.get("abdominal_bottoming_n_per_m3", 0.0)),
         thoracic_bottoming_onset_m=float(soft.get("thoracic_bottoming_onset_mm", float("inf")))
         * MM,
+        vertebral_front_x_m=float(soft.get("vertebral_front_x_mm", float("nan"))) * MM,
     )
 
 
