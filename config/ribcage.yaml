@@ -107,7 +107,7 @@ joints:
   # calibrated: the static diagonal belt's deflection at 50 % any-fracture risk at age 30 set to
   # Kent et al. 2003's 35 % of chest depth (docs/calibration.md); of the order of EI/L of a
   # 30 mm posterior rib segment (~ 65 N m/rad).
-  costovertebral_stiffness_nm_per_rad: 45.6
+  costovertebral_stiffness_nm_per_rad: 41.6
   # cartilage-to-sternum and costal-margin joints are pins (synovial sternocostal joints 2-7)
 
 soft_tissue:
@@ -146,10 +146,14 @@ soft_tissue:
   # the lower sternal ribs in by more than 150 mm.
   thoracic_bottoming_onset_mm: 92.0
   # ... at the mid-sternum; every other node's onset scales with its horizontal distance to the
-  # front of the vertebral bodies (at the thoracic inlet the manubrium has 85 mm of room, the
-  # mid-sternum 107, the xiphoid 138). Chosen: thoracic vertebral bodies ~ 25 mm deep (T4-T8)
-  # in front of the rib heads' posterolateral articulation (geometry.head_x_mm).
+  # front of the vertebral bodies (room: 107 mm at the mid-sternum, 138 at the xiphoid, 50 at
+  # the jugular notch). Chosen: from the mid-sternum down the bodies' front lies 25 mm in front
+  # of the rib heads' posterolateral articulation (geometry.head_x_mm; T4-T8 bodies ~ 25 mm
+  # deep); above it comes forward to the thoracic inlet's depth behind the notch.
   vertebral_front_x_mm: -30.0
+  # Published: the superior thoracic aperture (manubrium to the T1 body) is ~ 5 cm deep
+  # (anteroposterior) and ~ 10 cm wide (Gray's Anatomy, 20th ed. 1918; Radiopaedia).
+  thoracic_inlet_depth_mm: 50.0
   # Chest wall mass moving with the nodes (bone, intercostal muscle, part of the pectoral flesh);
   # the rigid thorax segment of the buck keeps the rest of the upper-trunk mass.
   areal_density_kg_per_m2: 8.0              # chosen: gives ~ 1.5 kg of chest wall in total

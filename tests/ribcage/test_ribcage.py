@@ -396,3 +396,27 @@ def test_abdominal_bottoming_holds_the_costal_arch_only_beyond_its_onset():
     assert big_plain > 0.06  # 72 mm without the support
     assert 0.04 < big_held < big_plain - 0.01  # 55 mm: held, but only past the 40 mm onset
     assert plain.ok and held.ok
+
+
+def test_the_thoracic_contents_take_the_wall_sooner_where_the_chest_is_shallow(cage):
+    """The thoracic bottoming onset is 92 mm (40 % of the chest depth) at the mid-sternum and
+    scales with each node's room to the vertebral bodies: the manubrium, 50 mm in front of T1
+    at the thoracic inlet (Gray's 5 cm), bottoms out sooner (43 mm), the xiphoid later
+    (118 mm); the costal arch keeps its abdominal 40 mm. Without a vertebral front the onset is
+    the same everywhere."""
+    import dataclasses
+
+    from stochbuck.ribcage.network import abdominal_nodes, bottoming_onset_m
+
+    geom = cage.geometry
+    onset_mm = bottoming_onset_m(geom, cage.params) * 1e3
+    sternum_mm = onset_mm[geom.sternum]
+    assert np.all(np.diff(sternum_mm) > 0.0)  # deeper room from the notch down to the xiphoid
+    assert sternum_mm[0] == pytest.approx(92.0 * 50.0 / 106.7, abs=0.5)
+    z = geom.x0_m[geom.sternum, 2]
+    above, below = z > geom.mid_sternum_z_m, z < geom.mid_sternum_z_m
+    assert sternum_mm[above].max() < 92.0 < sternum_mm[below].min()  # 92 mm at the mid-sternum
+    assert np.all(onset_mm[abdominal_nodes(geom)] == 40.0)
+    uniform = dataclasses.replace(cage.params, vertebral_front_x_m=float("nan"))
+    other = ~abdominal_nodes(geom)
+    assert np.all(bottoming_onset_m(geom, uniform)[other] * 1e3 == pytest.approx(92.0))

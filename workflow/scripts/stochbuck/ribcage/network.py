@@ -370,12 +370,25 @@ def bottoming_onset_m(geom: CageGeometry, p: CageParams) -> np.ndarray:
     the shallow thoracic inlet bottoms out sooner than the deep mid-chest."""
     onset = np.full(geom.n_nodes, p.thoracic_bottoming_onset_m)
     if np.isfinite(p.vertebral_front_x_m):
-        spine = np.array([p.vertebral_front_x_m, 0.0])
-        room = np.linalg.norm(geom.x0_m[:, :2] - spine, axis=1)
-        z = geom.x0_m[geom.sternum, 2]
-        mid_x = np.interp(-geom.mid_sternum_z_m, -z, geom.x0_m[geom.sternum, 0])
+        front_x = _vertebral_front_x_m(geom, p)
+        room = np.hypot(geom.x0_m[:, 0] - front_x, geom.x0_m[:, 1])
+        sternum_x, sternum_z = geom.x0_m[geom.sternum, 0], geom.x0_m[geom.sternum, 2]
+        mid_x = np.interp(-geom.mid_sternum_z_m, -sternum_z, sternum_x)
         onset = onset * room / (mid_x - p.vertebral_front_x_m)
     return np.where(abdominal_nodes(geom), p.abdominal_bottoming_onset_m, onset)
+
+
+def _vertebral_front_x_m(geom: CageGeometry, p: CageParams) -> np.ndarray:
+    """(n,) x of the vertebral bodies' front at each node's height: `vertebral_front_x_m` from
+    the mid-sternum down; up to the jugular notch it comes forward to the thoracic inlet's
+    depth behind the notch (the upper spine's kyphosis brings T1 close behind the manubrium)."""
+    z = geom.x0_m[:, 2]
+    if not np.isfinite(p.thoracic_inlet_depth_m):
+        return np.full(geom.n_nodes, p.vertebral_front_x_m)
+    notch = geom.sternum[0]
+    notch_x, notch_z = geom.x0_m[notch, 0], geom.x0_m[notch, 2]
+    inlet_x = notch_x - p.thoracic_inlet_depth_m
+    return np.interp(z, [geom.mid_sternum_z_m, notch_z], [p.vertebral_front_x_m, inlet_x])
 
 
 def build_network(geom: CageGeometry, p: CageParams) -> Network:

@@ -98,6 +98,8 @@ class CageParams:
     # x of the vertebral bodies' front: the thoracic onset is scaled by each node's room to it
     # (nan: the same onset everywhere)
     vertebral_front_x_m: float = float("nan")
+    # the thoracic inlet's depth from the jugular notch back to the T1 body (nan: no inlet)
+    thoracic_inlet_depth_m: float = float("nan")
 
 
 def read_config(source: str | Path | dict | None = None) -> dict:
@@ -290,6 +292,7 @@ def _soft_tissue(soft: dict, free: dict) -> dict:
         thoracic_bottoming_onset_m=float(soft.get("thoracic_bottoming_onset_mm", float("inf")))
         * MM,
         vertebral_front_x_m=float(soft.get("vertebral_front_x_mm", float("nan"))) * MM,
+        thoracic_inlet_depth_m=float(soft.get("thoracic_inlet_depth_mm", float("nan"))) * MM,
     )
 
 
