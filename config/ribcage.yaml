@@ -199,4 +199,4 @@ free_parameters:
     bounds: [0.0, 0.2]
   costovertebral_stiffness_scale:
     nominal: 1.0
-    bounds: [0.25, 2.5]      # from a near-pinned rib head (11 N m/rad) to beyond the rib's own EI/L
+    bounds: [0.25, 2.5]      # from a near-pinned rib head (10 N m/rad) to beyond the rib's own EI/L

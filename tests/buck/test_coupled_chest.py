@@ -156,7 +156,7 @@ def test_a_taut_string_slides_to_its_geodesic_without_friction():
 
 def test_the_table_top_belt_stiffness_lies_in_kent_2004(repo):
     """The buck's belt contact on the rib cage, a static table-top diagonal belt: secant
-    stiffness 45.1 N/mm (33.2 mm under 1.5 kN), inside the 30-70 N/mm of the Kent et al. 2004
+    stiffness 44.4 N/mm (33.8 mm under 1.5 kN), inside the 30-70 N/mm of the Kent et al. 2004
     table-top PMHS and the male subjects' 42-67 N/mm."""
     semi = np.array([0.110, 0.165, 0.135])
     path = np.linspace([0.070, 0.090, 0.070], [0.090, -0.095, -0.080], 8)

@@ -110,7 +110,7 @@ def test_arm_rest_raises_lower_outboard_strains(cage):
 
 
 def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
-    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 9.49).
+    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 9.33).
     result = cal.hub_indentation(cage, 0.025)
     assert result.converged
     assert 6.0 <= result.stroke_stiffness_n_per_mm <= 10.0
@@ -118,9 +118,9 @@ def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="#17, open: the static diagonal belt gives 45.8 N/mm at 1 kN, 4.8x the hub's 9.49 "
+    reason="#17, open: the static diagonal belt gives 45.0 N/mm at 1 kN, 4.8x the hub's 9.33 "
     "N/mm per stroke: it crosses the costal arch, which rests on the abdominal contents' "
-    "bottoming beyond 40 mm (36.7 N/mm, 3.9x, without it; docs/ribcage.md)",
+    "bottoming beyond 40 mm (36.1 N/mm, 3.9x, without it; docs/ribcage.md)",
 )
 def test_belt_is_stiffer_than_hub(cage):
     # Kent et al. 2003/2004: diagonal belt loading about 3x stiffer than a 152 mm hub.
@@ -132,9 +132,9 @@ def test_belt_is_stiffer_than_hub(cage):
 
 def test_a_faster_belt_loads_the_chest_harder_and_the_force_relaxes(cage):
     """Table-top diagonal belt ramped to 40 mm: the thorax's contents resist a fast ramp far
-    more than a slow one (measured secant 44.9 N/mm at 0.1 m/s, 68.8 N/mm at 0.8 m/s; static
-    43.1 N/mm at 37 mm), and while the deflection is held the force falls (0.70 of its ramp-end
-    value 20 ms into the hold at 0.8 m/s, 0.65 at 100 ms: the quadratic dashpots let go as the
+    more than a slow one (measured secant 43.8 N/mm at 0.1 m/s, 68.0 N/mm at 0.8 m/s; static
+    42.4 N/mm at 38 mm), and while the deflection is held the force falls (0.70 of its ramp-end
+    value 20 ms into the hold at 0.8 m/s, 0.64 at 100 ms: the quadratic dashpots let go as the
     wall stops; thorax ramp-hold tests, Kent et al. 2003, Salzar et al. 2009)."""
     slow = cal.belt_ramp(cage, 0.1, 0.04, hold_s=0.0)
     fast = cal.belt_ramp(cage, 0.8, 0.04, hold_s=0.1)
@@ -152,13 +152,13 @@ def test_a_faster_belt_loads_the_chest_harder_and_the_force_relaxes(cage):
 def test_dynamic_table_top_belt_stiffness_in_kent_2004_range(cage):
     # Kent et al. 2004 table-top diagonal belt, 15 PMHS (saferhbm/validation): secant
     # stiffness 30-70 N/mm at their peak deflections of 19-58 mm. At 0.8 m/s (the rate of the
-    # SAFER HBM set-up of these tests; the paper's rate was not found) the model gives 68.8.
+    # SAFER HBM set-up of these tests; the paper's rate was not found) the model gives 68.0.
     assert 30.0 <= cal.belt_ramp(cage, 0.8, 0.04, hold_s=0.0).secant_n_per_mm <= 70.0
 
 
 def test_the_static_solve_is_the_limit_of_a_slow_ramp(cage):
     # One model: the static equilibrium is what a slow enough dynamic loading reaches, with the
-    # contents' bottoming in both (measured: static 43.1 N/mm at 37 mm, 0.02 m/s ramp 44.2).
+    # contents' bottoming in both (measured: static 42.4 N/mm at 38 mm, 0.02 m/s ramp 43.1).
     static = cal.belt_loading(cage, 800.0)  # 40 mm of mid-sternal deflection
     slow = cal.belt_ramp(cage, 0.02, 0.04, hold_s=0.0, dt_s=2.0e-4)
     assert slow.secant_n_per_mm == pytest.approx(static.stiffness_n_per_mm, rel=0.05)
@@ -167,9 +167,9 @@ def test_the_static_solve_is_the_limit_of_a_slow_ramp(cage):
 def test_table_top_hub_at_crash_rate_in_kent_2004_range(cage):
     # Kent et al. 2004 table-top 152 mm hub, the same 15 PMHS as the belt (saferhbm/validation
     # Hub.csv): peak force over peak hub displacement 17-44 N/mm (mean ~25). At the belt's
-    # 0.8 m/s the model gives 17.3 N/mm at 40 mm of stroke (11.6 N/mm quasi-statically and at
-    # 0.1 m/s, 12.4 at 0.3 m/s); the rate stiffens it, and the quadratic dashpots hardly act at
-    # a slow ramp: the force above the static one grows 6.6-fold from 0.3 to 0.8 m/s (a linear
+    # 0.8 m/s the model gives 17.2 N/mm at 40 mm of stroke (11.4 N/mm quasi-statically and at
+    # 0.1 m/s, 12.2 at 0.3 m/s); the rate stiffens it, and the quadratic dashpots hardly act at
+    # a slow ramp: the force above the static one grows 6.8-fold from 0.3 to 0.8 m/s (a linear
     # dashpot: 2.7).
     fast = cal.hub_ramp_secant_n_per_mm(cage, 0.8)
     mid = cal.hub_ramp_secant_n_per_mm(cage, 0.3)
@@ -265,7 +265,7 @@ def test_side_pendulum_on_the_flank_meets_the_viano_corridor(cage):
 def test_older_occupant_fractures_at_lower_deflection(cage):
     # Kent et al. 2003: 50 % risk of any rib fracture at ~35 % chest deflection at age 30 and
     # ~13 % at age 70. The costovertebral stiffness is calibrated on the age-30 point (measured
-    # 35.0 %); the strain-based risk keeps the direction of the age effect (27.9 % at 70).
+    # 35.0 %); the strain-based risk keeps the direction of the age effect (28.7 % at 70).
     fit = risk.fit_weibull()
     young = cal.deflection_at_risk(cage, 30.0, "belt", fit=fit)
     old = cal.deflection_at_risk(cage, 70.0, "belt", fit=fit)
