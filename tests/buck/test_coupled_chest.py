@@ -88,9 +88,9 @@ def test_deflection_rises_with_belt_force(catalogue, cfg, basis, cage):
 @pytest.mark.xfail(
     strict=True,
     reason="#17, open: 48 km/h frontal, airbag on: 2 / 4 / 6 kN limiters give 2.7 / 5.0 / 6.4 kN "
-    "of shoulder belt force but 55.0 / 51.4 / 53.9 mm of chest deflection (belt only: 51.7 / "
-    "52.7 / 56.8 mm, +10 %): the soft limiter pays out until the chest lands on the airbag and "
-    "the rim, whose push peaks its deflection at 118 ms, 38 ms after its belt force "
+    "of shoulder belt force but 51.4 / 47.0 / 49.6 mm of chest deflection (belt only: 48.4 / "
+    "48.5 / 52.0 mm, +7 %): the soft limiter pays out until the chest lands on the airbag and "
+    "the rim, whose push peaks its deflection at 117 ms, 37 ms after its belt force "
     "(docs/validation.md)",
 )
 def test_a_stiffer_load_limiter_raises_chest_deflection(catalogue, cfg, basis, cage):

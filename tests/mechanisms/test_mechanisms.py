@@ -188,8 +188,8 @@ def test_risk_grows_with_delta_v_along_each_pdof(reduced_doe, pdof):
     strict=True,
     reason="#17, open: the chest's give under the upper arm and the door pad (two-way contacts) "
     "takes the side structure's push down: the largest AIS3+ risk at age 30 over the -15 / -45 "
-    "deg rows at 30-70 km/h is 0.41 (-15 deg, 70 km/h, expected NFR 2.28; -45 deg, 50 km/h: "
-    "0.23, NFR 1.72); Table 11 has 0.68 and 0.93 there (docs/validation.md)",
+    "deg rows at 30-70 km/h is 0.34 (-15 deg, 70 km/h, expected NFR 2.09; -45 deg, 50 km/h: "
+    "0.13, NFR 1.36); Table 11 has 0.68 and 0.93 there (docs/validation.md)",
 )
 def test_the_doe_grid_reaches_injurious_severities(reduced_doe):
     _, (_, doe) = reduced_doe
@@ -198,9 +198,9 @@ def test_the_doe_grid_reaches_injurious_severities(reduced_doe):
 
 def test_no_mechanism_ii_at_a_shallow_angle_and_low_delta_v(reduced_doe):
     """-15 deg, 30 km/h: the belt and the airbag load the chest; the side structure does not
-    carry the injury. Measured: the left elbow meets the door late (97 ms) and presses the upper
-    arm onto the chest with 0.98 kN, which adds 22 % of an expected NFR of 0.21 (outboard ribs
-    4-5 at 0.94 / 0.74 % against 0.65 / 0.51 % from the frontal loads alone), under the 25 %
+    carry the injury. Measured: the left elbow meets the door late (98 ms) and presses the upper
+    arm onto the chest with 0.96 kN, which adds 22 % of an expected NFR of 0.10 (outboard ribs
+    4-5 at 0.95 / 0.76 % against 0.65 / 0.51 % from the frontal loads alone), under the 25 %
     that makes a cell I+II: a narrow margin (docs/validation.md, the near-frontal side force)."""
     _, (_, doe) = reduced_doe
     cell = doe.set_index(["age_years", "pdof_deg", "delta_v_kmh"])["mechanism"]
@@ -212,8 +212,8 @@ def test_mechanism_ii_at_steep_angle_high_delta_v(reduced_doe):
     cell = doe.set_index(["age_years", "pdof_deg", "delta_v_kmh"])["mechanism"]
     assert cell[(30.0, -45.0, 50.0)] in ("II", "I+II")
     steep = peaks[(peaks["pdof_deg"] == -45.0) & (peaks["delta_v_kmh"] == 50.0)].iloc[0]
-    # the door presses the upper arm onto the outboard ribs beside it (3-5): measured 2.7 %
-    # strain against 0.9 % from the belt and airbag alone. (The thesis' arm-rest impacts on
+    # the door presses the upper arm onto the outboard ribs beside it (3-5): measured 2.6 %
+    # strain against 0.8 % from the belt and airbag alone. (The thesis' arm-rest impacts on
     # ribs 9-11 do not occur: the published arm rest sits at elbow height, below the ribs.)
     beside_arm = [f"rib_strain_out_{k}" for k in range(3, 6)]
     assert steep[beside_arm].max() > 3.0 * max(steep[[f"frontal_{c}" for c in beside_arm]])
@@ -273,10 +273,10 @@ def test_side_pad_footprint_past_the_cage_edge_loads_the_ribs_with_its_covered_p
 
 def test_doe_cells_attribute_the_side_structure_where_it_loads_the_chest(catalogue, cfg, basis):
     """Three phase-5 cells at nominal parameters (validation, not a fit: docs/calibration.md):
-    at -45 deg, 40 km/h the side structure carries most of the injury (side share 0.68,
-    mechanism I+II; II needs 0.75); at -15 deg, 70 km/h the belt and airbag do (mechanism I);
+    at -45 deg, 40 km/h the side structure carries most of the injury (side share 0.81,
+    mechanism II from 0.75); at -15 deg, 70 km/h the belt and airbag do (mechanism I);
     and the steeper crash is the more injurious at the same delta-V (-35 against -15 deg at
-    50 km/h, age 30: expected NFR 1.36 against 0.72, AIS3+ 0.134 against 0.023; Table 11 has
+    50 km/h, age 30: expected NFR 1.20 against 0.50, AIS3+ 0.10 against 0.01; Table 11 has
     AIS3+ 0.84 against 0.08, docs/validation.md)."""
     cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
     grid = pd.DataFrame(
