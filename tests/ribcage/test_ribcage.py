@@ -273,6 +273,16 @@ def test_older_occupant_fractures_at_lower_deflection(cage):
     assert 5.0 <= old < young
 
 
+def test_a_risk_the_hub_cannot_reach_before_the_chest_bottoms_out_is_nan(cage):
+    # Under the 152 mm hub the sternum meets the thoracic contents' support: its deflection
+    # stops at 31 % of the chest depth (0.14 m of hub stroke) while P(NFR >= 1) at age 30 is
+    # 0.13 there, so the 50 % point at age 30 does not exist (nan, not a root on the wrong
+    # branch); at age 70 the risk is reached first (measured 31.1 %).
+    fit = risk.fit_weibull()
+    assert np.isnan(cal.deflection_at_risk(cage, 30.0, "hub", fit=fit))
+    assert 20.0 < cal.deflection_at_risk(cage, 70.0, "hub", fit=fit) < 35.0
+
+
 def run_event(cage: RibCage, tension_n: float) -> tuple[dict, float, list]:
     cage.reset()
     state = BeltState()

@@ -284,7 +284,9 @@ def deflection_at_risk(
     """Chest deflection (% of chest depth) at which P(NFR >= 1) = `probability`.
 
     case "belt": the diagonal belt; "hub": the 152 mm hub. The load is found by root search on
-    static solutions, so contact and wrapping nonlinearities are kept.
+    static solutions, so contact and wrapping nonlinearities are kept. nan when the risk is not
+    reached before the chest is crushed flat or bottoms out on its contents (more load, no more
+    sternal deflection).
     """
     fit = risk.fit_weibull() if fit is None else fit
     depth_mm = cage.geometry.chest_depth_m * 1e3
