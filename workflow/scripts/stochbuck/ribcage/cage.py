@@ -274,16 +274,17 @@ class RibCage:
         for it in range(1, max_iterations + 1):
             solver = net.static_solver(tangent if tangent.any() else None)
             du = solver.solve(residual)
+            # converged on the full Newton step: a halved one is small without being a solution
+            converged = bool(np.max(np.abs(du)) < tol_m)
             for _ in range(10):
                 trial, trial_tangent = self._static_residual(loads, u + du)
                 trial_norm = float(np.linalg.norm(trial))
-                if trial_norm < norm:
+                if trial_norm < norm or converged:
                     break
                 du = 0.5 * du
             u = u + du
             residual, tangent, norm = trial, trial_tangent, trial_norm
-            if np.max(np.abs(du)) < tol_m:
-                converged = True
+            if converged:
                 break
         self._set_state(u, self._v)
         self.last_load = self.evaluate_loads(loads)
