@@ -23,6 +23,7 @@ numbers, so tests, docs/ribcage.md and the benchmark use the same definitions:
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -291,6 +292,7 @@ def deflection_at_risk(
     fit = risk.fit_weibull() if fit is None else fit
     depth_mm = cage.geometry.chest_depth_m * 1e3
 
+    @functools.cache  # the bracket and the root search ask for the same levels again
     def solve(level: float) -> StaticCase:
         if case == "belt":
             return belt_loading(cage, level)
