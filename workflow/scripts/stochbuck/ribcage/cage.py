@@ -46,12 +46,7 @@ class RibCage:
         # node -> its three entries in the free-DOF vector (fixed nodes never move)
         self._free_slot = np.full((geom.n_nodes, 3), -1)
         self._free_slot[self._free_nodes] = np.arange(3 * len(self._free_nodes)).reshape(-1, 3)
-        # mid-sternum: linear interpolation between the two sternum nodes around its height
-        z = geom.x0_m[geom.sternum, 2]
-        below = int(np.searchsorted(-z, -geom.mid_sternum_z_m))
-        upper, lower = int(geom.sternum[below - 1]), int(geom.sternum[below])
-        w = float((z[below - 1] - geom.mid_sternum_z_m) / (z[below - 1] - z[below]))
-        self._mid_sternum = (upper, lower, w)
+        self._mid_sternum = geom.mid_sternum
         self._arrays = self._step_arrays()
         n = geom.n_nodes
         self._disp, self._vel, self._pos = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))

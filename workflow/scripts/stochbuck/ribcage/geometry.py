@@ -75,6 +75,16 @@ class CageGeometry:
         return len(self.x0_m)
 
     @cached_property
+    def mid_sternum(self) -> tuple[int, int, float]:
+        """The chest-deflection point: (upper node, lower node, weight of the lower), linear
+        between the two sternum nodes around `mid_sternum_z_m`."""
+        z = self.x0_m[self.sternum, 2]
+        below = int(np.searchsorted(-z, -self.mid_sternum_z_m))
+        upper, lower = int(self.sternum[below - 1]), int(self.sternum[below])
+        w = float((z[below - 1] - self.mid_sternum_z_m) / (z[below - 1] - z[below]))
+        return upper, lower, w
+
+    @cached_property
     def front_nodes(self) -> np.ndarray:
         """Nodes whose skin faces forward (candidates for belt contact)."""
         return np.flatnonzero(self.normal[:, 0] > 0.0)

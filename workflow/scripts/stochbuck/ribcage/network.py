@@ -372,8 +372,8 @@ def bottoming_onset_m(geom: CageGeometry, p: CageParams) -> np.ndarray:
     if np.isfinite(p.vertebral_front_x_m):
         front_x = _vertebral_front_x_m(geom, p)
         room = np.hypot(geom.x0_m[:, 0] - front_x, geom.x0_m[:, 1])
-        sternum_x, sternum_z = geom.x0_m[geom.sternum, 0], geom.x0_m[geom.sternum, 2]
-        mid_x = np.interp(-geom.mid_sternum_z_m, -sternum_z, sternum_x)
+        upper, lower, w = geom.mid_sternum
+        mid_x = (1.0 - w) * geom.x0_m[upper, 0] + w * geom.x0_m[lower, 0]
         onset = onset * room / (mid_x - p.vertebral_front_x_m)
     return np.where(abdominal_nodes(geom), p.abdominal_bottoming_onset_m, onset)
 
