@@ -194,21 +194,31 @@ def test_point_force_off_the_skin_goes_to_the_thorax_and_sums_leave_the_parts_al
     np.testing.assert_array_equal(load.force_n, before[1])
 
 
-def test_the_static_solve_and_the_step_apply_the_same_bottoming(cage):
-    """The contents' support on nodes pushed past their onset is one force law: the static
-    solve's numpy form and the step kernel's give the same forces, and only nodes deeper than
-    their onset feel it."""
-    from stochbuck.ribcage.kernels import _add_bottoming
+def test_the_static_solve_s_bottoming_tangent_is_the_step_force_s_derivative(cage):
+    """The static solve takes the contents' support from the step kernel itself and adds its
+    tangent for the Newton steps: the tangent's diagonal is the force's derivative (a central
+    difference of the kernel's force), and only nodes deeper than their onset feel either."""
+    from stochbuck.ribcage.kernels import add_bottoming
 
     arrays = cage._arrays
     rng = np.random.default_rng(3)
     u = 0.06 * rng.normal(size=cage.network.n_free)
-    static_n, tangent = cage._bottoming(u)
+    force, tangent = cage._bottoming(u)
     step_n = np.zeros_like(u)
-    _add_bottoming(arrays, u, step_n)
-    np.testing.assert_allclose(static_n, step_n, rtol=1e-12, atol=1e-9)
-    assert static_n.any()
+    add_bottoming(arrays, u, step_n)
+    np.testing.assert_array_equal(force, step_n)
+    assert force.any()
     deep = -np.einsum("ij,ij->i", u[arrays.bottom_slots], arrays.bottom_normal)
+    active = deep > arrays.bottom_onset_m + 1e-6  # clear of the kink for the difference
     shallow = arrays.bottom_slots[deep < arrays.bottom_onset_m]
-    assert not static_n[shallow].any() and not tangent[shallow].any()
-    assert (tangent >= 0.0).all()
+    assert not force[shallow].any() and not tangent[shallow].any()
+    h = 1e-8
+    for dof in arrays.bottom_slots[active].reshape(-1)[:30]:
+        plus, minus = np.zeros_like(u), np.zeros_like(u)
+        up, um = u.copy(), u.copy()
+        up[dof] += h
+        um[dof] -= h
+        add_bottoming(arrays, up, plus)
+        add_bottoming(arrays, um, minus)
+        derivative = -(plus[dof] - minus[dof]) / (2.0 * h)  # restoring: force falls as u grows
+        assert tangent[dof] == pytest.approx(derivative, rel=1e-5, abs=1e-3)

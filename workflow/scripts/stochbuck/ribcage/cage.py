@@ -12,6 +12,7 @@ from .. import risk
 from .geometry import CageGeometry, build_geometry
 from .kernels import (
     StepArrays,
+    add_bottoming,
     advance,
     commit,
     csr_arrays,
@@ -264,7 +265,7 @@ class RibCage:
         self._set_state(self._u, np.zeros(net.n_free))
         converged, it = False, 0
         u = self._u
-        residual, tangent = self._static_residual(loads, u)
+        residual, tangent, load = self._static_residual(loads, u)
         norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
             solver = net.static_solver(tangent if tangent.any() else None)
@@ -272,19 +273,19 @@ class RibCage:
             # converged on the full Newton step: a halved one is small without being a solution
             converged = bool(np.max(np.abs(du)) < tol_m)
             for _ in range(10):
-                trial, trial_tangent = self._static_residual(loads, u + du)
-                trial_norm = float(np.linalg.norm(trial))
+                trial = self._static_residual(loads, u + du)
+                trial_norm = float(np.linalg.norm(trial[0]))
                 if trial_norm < norm or converged:
                     break
                 du = 0.5 * du
-            u = u + du
-            residual, tangent, norm = trial, trial_tangent, trial_norm
+            u = u + du  # the cage is in this state: the last trial's
+            (residual, tangent, load), norm = trial, trial_norm
             if converged:
                 break
-        self._set_state(u, self._v)
-        self.last_load = self.evaluate_loads(loads)
-        if self._check(self._u, self._v):
-            self.status = self._check(self._u, self._v)
+        self.last_load = load
+        status = self._check(self._u, self._v)
+        if status:
+            self.status = status
         else:
             self._record()
         return StaticResult(
@@ -295,9 +296,10 @@ class RibCage:
             load=self.last_load,
         )
 
-    def _static_residual(self, loads, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Out-of-balance force (free DOFs, N) at displacement u, and the diagonal of the contact
-        and bottoming tangent stiffness there (N/m). Leaves the cage in state u."""
+    def _static_residual(self, loads, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, LoadResult]:
+        """Out-of-balance force (free DOFs, N) at displacement u, the diagonal of the contact
+        and bottoming tangent stiffness there (N/m) and the loads' result. Leaves the cage in
+        state u."""
         self._set_state(u, self._v)
         load = self.evaluate_loads(loads)
         support_n, tangent = self._bottoming(u)
@@ -305,20 +307,18 @@ class RibCage:
         residual -= self.network.stiffness @ u
         if load.stiffness_n_per_m is not None:
             tangent = tangent + load.stiffness_n_per_m[self._free_nodes].reshape(-1)
-        return residual, tangent
+        return residual, tangent, load
 
     def _bottoming(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The contents' push on nodes deeper than their bottoming onset (free-DOF forces, N) and
-        the diagonal of its tangent stiffness (N/m), as the dynamic step's kernel applies it."""
+        """The contents' push on nodes deeper than their bottoming onset (free-DOF forces, N:
+        the dynamic step's own kernel) and the diagonal of its tangent stiffness (N/m)."""
         arr = self._arrays
         force, diagonal = np.zeros_like(u), np.zeros_like(u)
-        excess = -np.einsum("ij,ij->i", u[arr.bottom_slots], arr.bottom_normal)
-        active = excess - arr.bottom_onset_m > 0.0
-        slots, normal = arr.bottom_slots[active], arr.bottom_normal[active]
-        k = arr.bottom_k[active]
-        push = k * (excess[active] - arr.bottom_onset_m[active])
-        np.add.at(force, slots, push[:, None] * normal)
-        np.add.at(diagonal, slots, k[:, None] * normal**2)
+        add_bottoming(arr, u, force)
+        inward = -np.einsum("ij,ij->i", u[arr.bottom_slots], arr.bottom_normal)
+        active = inward > arr.bottom_onset_m
+        normal = arr.bottom_normal[active]
+        np.add.at(diagonal, arr.bottom_slots[active], arr.bottom_k[active, None] * normal**2)
         return force, diagonal
 
     # --- outputs ------------------------------------------------------------------------------------

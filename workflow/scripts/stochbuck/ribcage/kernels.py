@@ -196,7 +196,7 @@ def _frame_forces(c, pos, v, acc, alpha, omega, f):
 
 
 @njit(cache=True)
-def _add_bottoming(c, u, f):
+def add_bottoming(c, u, f):
     """Add the abdominal contents' push on nodes pushed deeper than their onset (stiffness x
     excess depth, along the outward normal) to the free-DOF forces f."""
     for i in range(c.bottom_slots.shape[0]):
@@ -245,7 +245,7 @@ def advance(c, first, start, factor, perm, dt_s, node_forces, frame, pos, u, v):
             f[k, j] = node_forces[c.free_nodes[k], j]
     _frame_forces(c, pos, v.reshape(-1, 3), frame[0], frame[1], frame[2], f)
     f_free = f.reshape(-1)
-    _add_bottoming(c, u, f_free)
+    add_bottoming(c, u, f_free)
     _add_quadratic_damping(c, dt_s, v, f_free)
     ku = csr_matvec(c.k_indptr, c.k_indices, c.k_data, u)
     rhs = np.empty_like(u)
