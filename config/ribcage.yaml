@@ -76,6 +76,13 @@ section:
     width_mm: 6.5                  # chosen: pleural-cutaneous width (sets in-plane bending, the
                                    # main mode under chest compression)
     cortical_thickness_mm: 1.4     # published: Holcombe et al. 2019, mean mid-rib pleural maximum
+    # Yield of the cortex (published: Kemper et al. 2005, Stapp 49, means of 117 dynamic tension
+    # coupons): bilinear, elastic to the yield stress, then the straight line to the ultimate
+    # point; the ribs' interior bony joints bend in-plane along their section's moment-curvature
+    # curve (ribcage/yielding.py)
+    yield_stress_mpa: 93.9
+    ultimate_stress_mpa: 124.2
+    ultimate_strain_pct: 2.7
     poisson_ratio: 0.3             # chosen: cortical bone ~ 0.3 (first principal strain at the
                                    # compressive face = nu x |strain|)
     # The section above is the lateral (mid-rib) one. Ribs are stronger posteriorly: peak bending
@@ -103,11 +110,13 @@ section:
 joints:
   # Rotational spring between the first rib segment and the spine, about the two axes normal to
   # the rib neck. The head and tubercle articulations together let a rib turn about its neck axis
-  # (left free here) but hold the other two rotations about as firmly as the rib bends itself:
-  # calibrated: the static diagonal belt's deflection at 50 % any-fracture risk at age 30 set to
-  # Kent et al. 2003's 35 % of chest depth (docs/calibration.md); of the order of EI/L of a
-  # 30 mm posterior rib segment (~ 65 N m/rad).
-  costovertebral_stiffness_nm_per_rad: 41.6
+  # (left free here) and hold the other two rotations elastically.
+  # Calibrated (docs/calibration.md; `calibration.calibrate_costovertebral`): the static diagonal
+  # belt's deflection at 50 % any-fracture risk at age 30 set to Kent et al. 2003's 35 % of chest
+  # depth. With the yielding cortex no value in the bounds below reaches it: the search ends on
+  # the near-pinned lower bound, 32.1 % (residual -2.9 points). Kent et al. 2004's dynamic
+  # diagonal belt (0.8 m/s, male PMHS mean secant 56.3 N/mm) also lies at this end (56.5 N/mm).
+  costovertebral_stiffness_nm_per_rad: 10.4
   # cartilage-to-sternum and costal-margin joints are pins (synovial sternocostal joints 2-7)
 
 soft_tissue:
@@ -199,4 +208,5 @@ free_parameters:
     bounds: [0.0, 0.2]
   costovertebral_stiffness_scale:
     nominal: 1.0
-    bounds: [0.25, 2.5]      # from a near-pinned rib head (10 N m/rad) to beyond the rib's own EI/L
+    bounds: [1.0, 10.0]      # from a near-pinned rib head (10.4 N m/rad) to beyond the EI/L of a
+                             # 30 mm posterior rib segment (~ 65 N m/rad)

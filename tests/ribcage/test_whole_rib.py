@@ -21,11 +21,11 @@ def kindig(cage):
     return wr.kindig_2009_check(cage)
 
 
-def test_kemper_cortex_passes_through_the_published_yield_and_ultimate_points():
+def test_kemper_cortex_passes_through_the_published_yield_and_ultimate_points(cage):
     # Kemper et al. 2005: 13.9 GPa, yield 93.9 MPa, ultimate 124.2 MPa at 2.7 % strain
-    e = 13.9e9
-    limit = wr.YIELD_STRESS_PA / e
-    stress = wr.cortical_stress_pa(np.array([0.5 * limit, limit, 0.027, -0.027]), e)
+    p, e = cage.params, 13.9e9
+    limit = 93.9e6 / e
+    stress = wr.cortical_stress_pa(np.array([0.5 * limit, limit, 0.027, -0.027]), e, p)
     assert stress == pytest.approx([0.5 * 93.9e6, 93.9e6, 124.2e6, -124.2e6], rel=1e-9)
 
 
@@ -36,7 +36,9 @@ def test_section_moment_curvature_starts_on_the_sections_bending_stiffness(cage)
     section = arc.sections[len(arc.sections) // 2]
     ei = section.youngs_modulus_pa * section.inertia_in_m4
     small, large = 0.5, 10.0  # 1/m: 0.13 % and 2.6 % at the mid-layer
-    moment = wr.in_plane_moment_curvature(section, arc.wall_m, np.array([small, large]))
+    moment = wr.in_plane_moment_curvature(
+        section, arc.wall_m, np.array([small, large]), cage.params
+    )
     assert moment[0] == pytest.approx(ei * small, rel=5e-3)
     assert moment[1] < 0.6 * ei * large
 

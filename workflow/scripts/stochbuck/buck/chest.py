@@ -160,7 +160,7 @@ class CoupledChest:
             *state[:5], self.dt_s, self.share, np.asarray(belt_forces_w, float), rot,
             self.normals_th, *bag_args, state[5], geom.skin_offset_m, geom.normal, geom.area_m2,
             points, forces, bounds, radius, footprint, weight,
-            np.array((acc, alpha, omega)), *state[6:],
+            np.array((acc, alpha, omega)), *state[6:], cage.yield_node_forces(),
         )  # fmt: skip
         load = LoadResult(node_forces, direct_f, direct_m, force_n, moment_n, in_contact=contact)
         force, moment = cage.finish_coupled_step(

@@ -25,7 +25,7 @@ def coupled_cage_step(
     c, first, start, factor, perm, dt_s, share, belt_forces_w, rot, normals_th,
     has_bag, skin0, bag_normal, bag_area, front, hub_th, axis_th, bag_depth, bag_radius,
     bag_force_th, positions, skin_offset, normal, area, points, forces, bounds, radius,
-    footprint, full_weight, frame, disp, vel, u, v, peak_site, peak_mid,
+    footprint, full_weight, frame, disp, vel, u, v, peak_site, peak_mid, internal,
 ):  # fmt: skip
     """One coupling step of the cage under the belt (share, the body nodes' forces
     belt_forces_w, world, their normals normals_th), the bag (has_bag; its patch arguments of
@@ -50,7 +50,7 @@ def coupled_cage_step(
         full_weight,
     )  # fmt: skip
     u_new, v_new, sound = advance(
-        c, first, start, factor, perm, dt_s, total, frame, positions, u, v
+        c, first, start, factor, perm, dt_s, total + internal, frame, positions, u, v
     )
     inertia_f, inertia_m = np.zeros(3), np.zeros(3)
     deflection_m = np.nan

@@ -7,6 +7,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from .. import risk
 from .geometry import CageGeometry, build_geometry
@@ -20,9 +21,10 @@ from .kernels import (
     record_peaks,
 )
 from .loads import LoadResult, load_result, no_load
-from .network import Network, bottoming_onset_m, build_network
+from .network import EnvelopeSPD, Network, bottoming_onset_m, build_network
 from .params import CageParams, build_params, read_config
 from .strain import StrainOperator, build_strain_operator
+from .yielding import YieldingJoints
 
 RIB_NAMES = tuple(risk.rib_columns())  # rib_strain_in_1 .. rib_strain_out_12
 
@@ -42,6 +44,7 @@ class RibCage:
         self.geometry: CageGeometry = build_geometry(params)
         self.network: Network = build_network(self.geometry, params)
         self.strain_operator: StrainOperator = build_strain_operator(self.network, params)
+        self.yielding = YieldingJoints(self.network, self.geometry, params)
         geom = self.geometry
         self._free_nodes = np.flatnonzero(~geom.fixed)
         # node -> its three entries in the free-DOF vector (fixed nodes never move)
@@ -104,6 +107,7 @@ class RibCage:
         self._peak_site = np.zeros(self.strain_operator.n_sites)
         self._peak_mid = np.zeros(2)  # mid-sternum's inward (x) and resultant displacement (m)
         self.last_load: LoadResult = no_load(self.geometry.n_nodes)
+        self.yielding.reset()
 
     def _set_state(self, u: np.ndarray, v: np.ndarray) -> None:
         """Free-DOF displacement and velocity, mirrored into full (n, 3) node arrays (in place:
@@ -235,13 +239,23 @@ class RibCage:
                 self._peak_site, self._peak_mid,
             )  # fmt: skip
         self._u, self._v = u_new, v_new
+        self.yielding.commit(u_new)
         return load.force_n - inertia_f, load.moment_nm - inertia_m
+
+    def yield_node_forces(self) -> np.ndarray:
+        """(n, 3) node forces of the yielding joints at the current state (yielding.py),
+        added to the applied loads of the next step (internal: they sum to no load on the
+        thorax)."""
+        f = np.zeros(self.geometry.n_nodes * 3)
+        f[self.network.free_dof] = self.yielding.correction_n(self._u)
+        return f.reshape(-1, 3)
 
     def _advance(self, dt_s: float, node_forces: np.ndarray, frame: np.ndarray) -> bool:
         """One backward-Euler step under the (n, 3) node forces and the frame motion (see
         kernels.advance) without storing it in the node arrays (commit does). False, with the
         status set and the state kept, if the step failed."""
         solver = self.network.step_solver(dt_s)
+        node_forces = np.asarray(node_forces, float) + self.yield_node_forces()
         u_new, v_new, sound = advance(
             self._arrays, solver.first, solver.start, solver.factor, solver.perm, dt_s,
             np.ascontiguousarray(node_forces, float), frame, self._pos, self._u, self._v,
@@ -249,6 +263,7 @@ class RibCage:
         if not self._accepted(u_new, v_new, sound):
             return False
         self._u, self._v = u_new, v_new
+        self.yielding.commit(u_new)
         return True
 
     def _accepted(self, u: np.ndarray, v: np.ndarray, sound: bool) -> bool:
@@ -301,7 +316,15 @@ class RibCage:
         residual, tangent, load = self._static_residual(loads, u)
         norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
-            solver = net.static_solver(tangent if tangent.any() else None)
+            _, dk = self.yielding.static_terms(u)
+            if dk.any():
+                y = self.yielding
+                matrix = (
+                    net.stiffness + sp.diags(tangent) + y.rotation_t @ sp.diags(dk) @ y.rotation
+                )
+                solver = EnvelopeSPD(sp.csr_matrix(matrix), net.dof_order())
+            else:
+                solver = net.static_solver(tangent if tangent.any() else None)
             du = solver.solve(residual)
             # converged on the full Newton step: a halved one is small without being a solution
             converged = bool(np.max(np.abs(du)) < tol_m)
@@ -316,6 +339,7 @@ class RibCage:
             if converged:
                 break
         self.last_load = load
+        self.yielding.set_from_static(self._u)
         status = self._check(self._u, self._v)
         if status:
             self.status = status
@@ -338,6 +362,7 @@ class RibCage:
         support_n, tangent = self._bottoming(u)
         residual = load.forces_n[self._free_nodes].reshape(-1) + support_n
         residual -= self.network.stiffness @ u
+        residual += self.yielding.static_terms(u)[0]
         if load.stiffness_n_per_m is not None:
             tangent = tangent + load.stiffness_n_per_m[self._free_nodes].reshape(-1)
         return residual, tangent, load

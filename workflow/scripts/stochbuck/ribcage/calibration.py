@@ -19,6 +19,9 @@ numbers, so tests, docs/ribcage.md and the benchmark use the same definitions:
   deflection_at_risk  chest deflection (% of chest depth) at which P(NFR >= 1) reaches a level for
                     an age, scaling a static load case (Kent et al. 2003: 50 % at ~35 % for age 30,
                     ~13 % for age 70);
+  calibrate_costovertebral  the costovertebral stiffness whose static diagonal belt reaches
+                    50 % risk of any fracture at Kent et al. 2003's deflection (the calibration
+                    of docs/calibration.md), searched within its config bounds;
   belt_at_deflection  the quasi-static diagonal belt whose tension gives a set mid-sternal
                     deflection (% of chest depth): its rib strains against the gauge strains at
                     fracture of Duma et al. 2005's table-top belt tests (1.1-2.5 %, every
@@ -36,6 +39,7 @@ from scipy import optimize
 from .. import risk
 from .cage import RibCage
 from .loads import BeltLoad, BeltState, HubLoad
+from .params import read_config
 
 # The actuator of belt_ramp: a stiff spring (N/m) between the prescribed and the actual
 # mid-sternal deflection sets the belt tension, so the deflection follows the ramp to within
@@ -317,6 +321,42 @@ def deflection_at_risk(
         return float("nan")
     level = optimize.brentq(excess, *bracket, xtol=1e-3 * bracket[0])
     return solve(level).deflection_mm / depth_mm * 100.0
+
+
+@dataclass(frozen=True)
+class JointCalibration:
+    scale: float  # on joints.costovertebral_stiffness_nm_per_rad
+    stiffness_nm_per_rad: float
+    deflection_pct: float  # the belt's 50 % risk deflection there (% of chest depth)
+    residual_pct: float  # deflection_pct - target (points of chest depth)
+    at_bound: bool  # no root inside the bounds: the bound nearer the target
+
+
+def calibrate_costovertebral(
+    cfg: dict | None = None, age_years: float = 30.0, target_pct: float = 35.0, fit=None
+) -> JointCalibration:
+    """The costovertebral stiffness scale (config free_parameters bounds) at which the static
+    diagonal belt reaches 50 % risk of any fracture at `target_pct` of chest depth at
+    `age_years` (Kent et al. 2003: 35 % at 30). A stiffer rib head strains the ribs more per
+    deflection, so the risk deflection falls with the scale: Brent's root search between the
+    bounds, or the bound nearer the target when the target lies outside their range."""
+    cfg = read_config() if cfg is None else cfg
+    fit = risk.fit_weibull() if fit is None else fit
+    nominal = float(cfg["joints"]["costovertebral_stiffness_nm_per_rad"])
+
+    @functools.cache
+    def residual(scale: float) -> float:
+        cage = RibCage.from_config(cfg, overrides={"costovertebral_stiffness_scale": scale})
+        return deflection_at_risk(cage, age_years, "belt", fit=fit) - target_pct
+
+    lo, hi = (float(b) for b in cfg["free_parameters"]["costovertebral_stiffness_scale"]["bounds"])
+    if residual(lo) * residual(hi) > 0.0:
+        scale, at_bound = (lo if abs(residual(lo)) < abs(residual(hi)) else hi), True
+    else:
+        scale, at_bound = optimize.brentq(residual, lo, hi, xtol=1e-3), False
+    return JointCalibration(
+        scale, scale * nominal, residual(scale) + target_pct, residual(scale), at_bound
+    )
 
 
 def _doubling_bracket(excess, deflection_mm, lo: float, max_deflection_mm: float):

@@ -78,6 +78,9 @@ class CageParams:
     cartilage: Section
     sternum: Section
     poisson_ratio: float
+    cortex_yield_pa: float  # bilinear cortex of the yielding joints (yielding.py)
+    cortex_ultimate_pa: float
+    cortex_ultimate_strain: float
     costovertebral_nm_per_rad: float
     intercostal_n_per_m: float
     intercostal_max_gap_m: float
@@ -163,6 +166,9 @@ def build_params(cfg: dict, overrides: dict | None = None) -> CageParams:
         cartilage=cartilage,
         sternum=sternum,
         poisson_ratio=float(b["poisson_ratio"]),
+        cortex_yield_pa=_number(b, "yield_stress_mpa", True, "section.bone") * 1e6,
+        cortex_ultimate_pa=_number(b, "ultimate_stress_mpa", True, "section.bone") * 1e6,
+        cortex_ultimate_strain=_number(b, "ultimate_strain_pct", True, "section.bone") / 100.0,
         costovertebral_nm_per_rad=float(cfg["joints"]["costovertebral_stiffness_nm_per_rad"])
         * free["costovertebral_stiffness_scale"],
         max_displacement_m=float(cfg["integrator"]["max_displacement_mm"]) * MM,
@@ -258,14 +264,14 @@ def _cartilage_and_sternum(sec: dict, free: dict) -> tuple[Section, Section]:
     return cartilage, sternum
 
 
-def _number(section: dict, key: str, positive: bool = False) -> float:
-    """section[key] as a float >= 0 (> 0 if positive), or a ValueError naming soft_tissue.key."""
+def _number(section: dict, key: str, positive: bool = False, where: str = "soft_tissue") -> float:
+    """section[key] as a float >= 0 (> 0 if positive), or a ValueError naming where.key."""
     if key not in section:
-        raise ValueError(f"ribcage config: soft_tissue.{key} is missing")
+        raise ValueError(f"ribcage config: {where}.{key} is missing")
     value = float(section[key])
     if not (value > 0.0 if positive else value >= 0.0):
         kind = "positive" if positive else "non-negative"
-        raise ValueError(f"ribcage config: soft_tissue.{key} must be a {kind} number")
+        raise ValueError(f"ribcage config: {where}.{key} must be a {kind} number")
     return value
 
 

@@ -20,22 +20,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from scipy import optimize
 
 from .. import risk
-from .cage import RibCage
-from .params import Section, bone_section
+from .params import CageParams, Section, bone_section
 
-# Kemper et al. 2005 (Stapp 49), 117 dynamic tension coupons of rib cortical bone, means: yield
-# stress 93.9 MPa (0.2 % offset), ultimate stress 124.2 MPa at 2.7 % strain; the modulus is the
-# cage's own (13.9 GPa, the same paper). Hardening is the straight line from the elastic limit
-# to the ultimate point.
-YIELD_STRESS_PA = 93.9e6
-ULTIMATE_STRESS_PA = 124.2e6
-ULTIMATE_STRAIN = 0.027
+if TYPE_CHECKING:  # the cage builds its yielding joints from this module's sections
+    from .cage import RibCage
 
 # Kindig 2009 (PhD dissertation, University of Virginia; mean curves of 9 PMHS aged 31-63, in
 # saferhbm/validation `Kindig-2009-isolated-rib/data/experiment_data/RibN_Kindig_avg.txt`):
@@ -69,6 +64,7 @@ class RibArc:
     span_m: float  # head to junction
     wall_m: float  # cortical thickness (the same along the arc)
     poisson_ratio: float
+    params: CageParams  # the cortex's yield (elastic_plastic_response)
 
     @cached_property  # read in every round of the Brent search
     def ei_in(self) -> np.ndarray:
@@ -120,6 +116,7 @@ def rib_arc(cage: RibCage, name: str) -> RibArc:
         span_m=float(np.linalg.norm(chord)),
         wall_m=float(p.level_dims.get(rib.level, p.bone_dims)[3]),
         poisson_ratio=p.poisson_ratio,
+        params=p,
     )
 
 
@@ -154,16 +151,19 @@ def elastic_response(arc: RibArc, displacement_mm: float) -> WholeRibResult:
     return WholeRibResult(displacement_mm, force, float(strain[i]), float(arc.arc_fraction[i]))
 
 
-def cortical_stress_pa(strain: np.ndarray, youngs_modulus_pa: float) -> np.ndarray:
-    """Kemper's bilinear cortex: elastic to the yield stress, then the straight hardening line."""
-    limit = YIELD_STRESS_PA / youngs_modulus_pa
-    hardening = (ULTIMATE_STRESS_PA - YIELD_STRESS_PA) / (ULTIMATE_STRAIN - limit)
+def cortical_stress_pa(strain: np.ndarray, youngs_modulus_pa: float, p: CageParams) -> np.ndarray:
+    """The bilinear cortex of config section.bone (Kemper et al. 2005): elastic to the yield
+    stress, then the straight line through the ultimate point."""
+    limit = p.cortex_yield_pa / youngs_modulus_pa
+    hardening = (p.cortex_ultimate_pa - p.cortex_yield_pa) / (p.cortex_ultimate_strain - limit)
     size = np.abs(strain)
-    plastic = YIELD_STRESS_PA + hardening * (size - limit)
+    plastic = p.cortex_yield_pa + hardening * (size - limit)
     return np.sign(strain) * np.where(size <= limit, youngs_modulus_pa * size, plastic)
 
 
-def in_plane_moment_curvature(section: Section, wall_m: float, kappa_per_m: np.ndarray):
+def in_plane_moment_curvature(
+    section: Section, wall_m: float, kappa_per_m: np.ndarray, p: CageParams
+) -> np.ndarray:
     """In-plane bending moment (N m) of the hollow elliptical section at each curvature, by
     strips across the pleural-cutaneous width (strain = curvature x distance)."""
     b = section.lever_in_m + 0.5 * wall_m  # outer semi-axes, back from the mid-layer levers
@@ -174,7 +174,7 @@ def in_plane_moment_curvature(section: Section, wall_m: float, kappa_per_m: np.n
     bi, ai = b - wall_m, a - wall_m
     inner = 2.0 * ai * np.sqrt(np.clip(1.0 - (y / bi) ** 2, 0.0, None)) if bi > 0 else 0.0
     width = outer - inner
-    stress = cortical_stress_pa(np.outer(kappa_per_m, y), section.youngs_modulus_pa)
+    stress = cortical_stress_pa(np.outer(kappa_per_m, y), section.youngs_modulus_pa, p)
     return stress @ (y * width) * dy
 
 
@@ -182,7 +182,7 @@ def _curvature_tables(arc: RibArc, max_kappa_per_m: float = 60.0):
     kappa = np.linspace(0.0, max_kappa_per_m, 601)
     tables = {}
     for s in set(arc.sections):
-        tables[s] = in_plane_moment_curvature(s, arc.wall_m, kappa)
+        tables[s] = in_plane_moment_curvature(s, arc.wall_m, kappa, arc.params)
     return kappa, [tables[s] for s in arc.sections]
 
 
