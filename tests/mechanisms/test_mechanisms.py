@@ -185,12 +185,6 @@ def test_risk_grows_with_delta_v_along_each_pdof(reduced_doe, pdof):
     assert np.all((steps > 0) | ((np.abs(steps) < 1e-3) & flat_ok)), (pdof, p)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="#17, open: the largest AIS3+ risk of the reduced grid at age 30 is 0.42, at -45 deg, "
-    "60 km/h (Table 11: 1.00); the -15 deg row reaches 0.02 at 70 km/h against 0.68 "
-    "(docs/validation.md, phase-5 DOE)",
-)
 def test_the_doe_grid_reaches_injurious_severities(reduced_doe):
     """Over the -15 / -45 deg rows at 30-70 km/h the AIS3+ risk at age 30 passes 0.5 somewhere,
     as Table 11's does from 40 km/h at -45 deg."""

@@ -16,6 +16,7 @@ from stochbuck.ribcage.network import (
     envelope_size,
     spectral_order,
 )
+from stochbuck.ribcage.yielding import KAPPA_GRID_PER_M
 
 DT_S = 2.0e-4  # the buck's coupling step (solver.ribcage_interval_steps x 0.2 ms)
 
@@ -103,6 +104,7 @@ def _reference_step(cage, u, v, node_forces, acc, omega, alpha):
     ratio = np.minimum(ratio, 1.8 * (net.mass_kg[::3] / (DT_S * c_lin) + 1.0))
     assert ratio.max() > 1.0 > ratio.min()  # the case has nodes either side of the linear speed
     f += (c_lin * (1.0 - ratio))[:, None] * vel
+    f += _yield_correction(cage, u).reshape(-1, 3)
     k = net.stiffness
     step_matrix = (net.beta_s * DT_S + DT_S**2) * k + sp.diags(
         net.mass_kg + DT_S * net.damping_ns_per_m
@@ -113,6 +115,23 @@ def _reference_step(cage, u, v, node_forces, acc, omega, alpha):
     inertia = mass * (v1 - v).reshape(-1, 3) / DT_S
     x1 = geom.x0_m[free] + u1.reshape(-1, 3)
     return u1, v1, -inertia.sum(axis=0), -np.cross(x1, inertia).sum(axis=0)
+
+
+def _yield_correction(cage, u):
+    """The yielding joints' lagged force (no plastic rotation yet): each interior bony joint's
+    elastic moment k theta less its moment bounded by the section's backbone."""
+    y = cage.yielding
+    theta = y.rotation @ u
+    bound = np.array(
+        [
+            np.interp(abs(t) * kappa, KAPPA_GRID_PER_M, table)
+            for t, kappa, table in zip(theta, y.kappa_per_rad, y.backbone_nm)
+        ]
+    )
+    elastic = y.k_nm_per_rad * theta
+    assert (np.abs(elastic) > bound).any()  # the case yields some joints
+    moment = np.sign(theta) * np.minimum(np.abs(elastic), bound)
+    return y.rotation_t @ (elastic - moment)
 
 
 def test_the_step_matrix_is_ordered_for_a_small_envelope(cage):
@@ -136,8 +155,9 @@ def test_the_step_matrix_is_ordered_for_a_small_envelope(cage):
 
 
 def test_step_matches_a_numpy_reference_step(cage):
-    """Frame loads, bottoming, solve, reaction and peak record of RibCage.step (the kernels
-    advance and commit) against the same step written out with numpy."""
+    """Frame loads, bottoming, the yielding joints' force, solve, reaction and peak record of
+    RibCage.step (the kernels advance and commit) against the same step written out with
+    numpy."""
     rng = np.random.default_rng(7)
     u, v = _pushed_in_state(cage, rng)
     node_forces = rng.normal(scale=20.0, size=(cage.geometry.n_nodes, 3))

@@ -90,11 +90,11 @@ def test_an_unknown_rib_name_is_named_in_the_error(cage):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="the model's ribs strain 0.48-0.99 % at the displacements where Kindig's PMHS ribs "
-    "fractured (mean fracture probability 0.006 at age 53.7; 0.012 with Kemper's yielding "
-    "cortex), and are 0.43-0.87x as stiff: docs/ribcage.md, 'Whole-rib bending'",
+    reason="the model's yielding ribs strain 0.48-1.24 % at the displacements where Kindig's "
+    "PMHS ribs fractured (mean fracture probability 0.012 at age 53.7), and are 0.43-0.87x as "
+    "stiff: docs/ribcage.md, 'Whole-rib bending'",
 )
 def test_the_models_ribs_fracture_where_kindigs_ribs_fractured(kindig):
     # each mean curve ends at its level's mean fracture point, so about half the ribs of that
     # level had broken there: the model's fracture probability there should be near 0.5
-    assert kindig["elastic_p_fracture"].mean() >= 0.25
+    assert kindig["plastic_p_fracture"].mean() >= 0.25
