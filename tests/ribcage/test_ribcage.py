@@ -302,7 +302,7 @@ def test_belt_strains_at_fracture_compressions_match_in_situ_rib_gauges(cage):
     # et al. 2011), at gauge strains of 1.1-2.5 %. The model's static diagonal belt (not fitted
     # to this): at 21 % of the chest depth its peak strain lies in the gauges' band at fracture;
     # at 35 % it is past the band's upper edge, where the PMHS ribs had all broken (measured
-    # 2.1 and 3.0 %, the yielding cortex gathering the strain where a rib yields).
+    # 1.5 and 3.0 %, the yielding cortex gathering the strain where a rib yields).
     at_21 = cal.belt_at_deflection(cage, 21.0)
     at_35 = cal.belt_at_deflection(cage, 35.0)
     assert at_21.deflection_mm == pytest.approx(0.21 * cage.geometry.chest_depth_m * 1e3, abs=0.01)

@@ -78,6 +78,8 @@ def component_checks(cage: RibCage) -> pd.DataFrame:
     """One row per check: model value, PMHS low / high, unit, source, and whether it lies inside."""
     rows = []
     for name, value in _model_values(cage).items():
+        if name not in TARGETS:
+            raise KeyError(f"component check {name!r} has no PMHS target in TARGETS")
         unit, low, high, source = TARGETS[name]
         inside = bool(low - 1e-9 <= value <= high + 1e-9) if low < high else None
         rows.append((name, round(float(value), 3), low, high, unit, inside, source))
