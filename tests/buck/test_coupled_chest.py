@@ -237,8 +237,8 @@ def test_the_webbing_only_pushes_on_the_chest(frontal_run, cfg):
 
 def test_the_table_top_belt_stiffness_lies_in_kent_2004(repo):
     """The buck's belt contact on the rib cage, a static table-top diagonal belt: secant
-    stiffness 41.2 N/mm (36.4 mm under 1.5 kN), inside the 30-70 N/mm of the Kent et al. 2004
-    table-top PMHS, at the soft end of the male subjects' 42-67 N/mm."""
+    stiffness 31.1 N/mm (48.3 mm under 1.5 kN), inside the 30-70 N/mm of the Kent et al. 2004
+    table-top PMHS, below the male subjects' 42-67 N/mm."""
     semi = np.array([0.110, 0.165, 0.135])
     path = np.linspace([0.070, 0.090, 0.070], [0.090, -0.095, -0.080], 8)
     path, _ = ellipsoid_surface(path, np.tile(semi, (len(path), 1)))
