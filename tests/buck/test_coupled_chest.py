@@ -210,18 +210,14 @@ def test_a_node_next_to_a_long_segment_is_lifted_onto_the_chord_not_past_it():
     assert np.all(np.einsum("ij,ij->i", lifted[body] - nodes[body], normals[body]) > 0.01)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="#17: with the yielding cage (57 mm of deflection) one record at 105 ms has a belt "
-    "node over the lower sternum pulling outward by 434 N of its 840 N, along the undeformed "
-    "surface's normal; not yet understood",
-)
 def test_the_webbing_only_pushes_on_the_chest(frontal_run, cfg):
     """48 km/h frontal, nominal restraints: over the whole run the belt's node forces on the
-    thorax have almost no outward part along the chest's surface normal (largest 203 N, at
-    125 ms, of a node that slides across). Before
-    the webbing's lift-off was solved to the chord, concave nodes pulled the thorax outward by
-    up to 2.6 kN while the rib cage took only their neighbours' push."""
+    thorax have almost no outward part along the chest's surface normal (largest 75 N, at
+    77 ms, on the webbing's way to the buckle). Before the webbing's lift-off was solved to the
+    chord, concave nodes pulled the thorax outward by up to 2.6 kN while the rib cage took only
+    their neighbours' push; before the damped tensions were held to the capstan limit, a span
+    that gained webbing when its neighbour lifted off pulled a node over the lower sternum
+    outward by 434 N for two steps."""
     arrays = frontal_run.thorax.as_arrays()
     outward, surface = [], np.empty(3)
     for k in range(len(arrays["t_s"])):

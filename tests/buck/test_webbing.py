@@ -4,6 +4,7 @@ physics they carry, checked on small cases with known answers."""
 import math
 
 import numpy as np
+import pytest
 
 from stochbuck.buck import webbing
 from stochbuck.ribcage.loads import moment_sum
@@ -108,3 +109,32 @@ def test_moment_sum_is_the_sum_of_cross_products():
     np.testing.assert_allclose(
         moment_sum(points, forces), np.cross(points, forces).sum(axis=0), rtol=1e-12
     )
+
+
+def test_the_damped_tensions_keep_every_node_within_its_capstan_limit():
+    """A nearly straight chain of three segments through two slip nodes (the webbing turns by
+    1 and 2 deg, mu 0.3: capstan factors 1.005 and 1.010), all at 2 kN elastic; the middle segment stretched fast over the
+    last two steps, so its damper alone would add 0.5 x 2 kN. Friction at a node holds at most
+    the capstan ratio, so the webbing slips there: the middle tension falls to the capstan
+    factor times the last segment's (it was 1.5 x before the bound), and the spool segment
+    keeps its tension."""
+    turn = math.radians(1.0)
+    nodes = np.array(
+        [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.1 * math.sin(turn), 0.0], [0.3, 0.0, 0.0]]
+    )
+    length, unit = webbing.segments(nodes)
+    u = length / (1.0 + 2000.0 / EA_N)
+    earlier = u * (1.0 + 2000.0 / EA_N)
+    earlier[1] = u[1] * (1.0 + 1000.0 / EA_N)  # the middle one stretched from 1 kN
+    previous = np.array([earlier, u, earlier, u])
+    mu = np.array([0.3, 0.3])
+    tension, _ = webbing.webbing_step(
+        length, unit, u.copy(), previous, mu, np.zeros(2, bool), EA_N, 2e-3, 2e-4
+    )
+    cap = webbing._capstan_factors(unit, mu)
+    assert cap == pytest.approx(
+        [math.exp(0.3 * math.radians(1.0)), math.exp(0.3 * math.radians(2.0))], rel=1e-3
+    )
+    assert tension[0] == pytest.approx(2000.0, rel=1e-3)
+    assert tension[1] == pytest.approx(min(cap[0] * tension[0], cap[1] * tension[2]), rel=1e-9)
+    assert tension[1] / tension[2] <= cap[1] * (1.0 + 1e-12)

@@ -171,6 +171,24 @@ def _tensions(
 
 
 @njit(cache=True)
+def _capstan_bound(tension: np.ndarray, capstan: np.ndarray, free: np.ndarray) -> None:
+    """Holds every slip node's tension ratio within its capstan factor, in place. The slip
+    (_slip_spans) balances the elastic tensions, but the damping adds to each span its own
+    share, and a span that gains or loses webbing at a node (a sudden slip, two spans merging
+    when a node lifts off) can then pull harder across a node than friction can hold (up to
+    834 N across a node of 1.001 in a 48 km/h frontal). The webbing slips until the ratio is
+    the capstan's: the larger tension falls to it (a free node, on the straight webbing, holds
+    no difference). The spool segment (0) keeps the retractor's tension."""
+    n_seg = tension.shape[0]
+    for j in range(n_seg - 1):  # forward: t[j + 1] <= e t[j]
+        e = 1.0 if free[j] else capstan[j]
+        tension[j + 1] = min(tension[j + 1], e * tension[j])
+    for j in range(n_seg - 2, 0, -1):  # backward: t[j] <= e t[j + 1]; the spool's stays
+        e = 1.0 if free[j] else capstan[j]
+        tension[j] = min(tension[j], e * tension[j + 1])
+
+
+@njit(cache=True)
 def _node_forces(tension: np.ndarray, unit: np.ndarray) -> np.ndarray:
     """Force (n, 3) on each node from the tensions of its two segments."""
     n_seg = tension.shape[0]
@@ -199,6 +217,8 @@ def webbing_step(
     lengths and u one and two steps back, (4, n-1)) are updated in place (mu: friction at the
     slip nodes 1..n-2; free: which of them lie off the body, on the straight free webbing)."""
     last = _spans(free, length.shape[0])
-    _slip_spans(length, u, _capstan_factors(unit, mu), last, ea)
+    capstan = _capstan_factors(unit, mu)
+    _slip_spans(length, u, capstan, last, ea)
     tension = _tensions(length, u, previous, last, ea, tau, dt)
+    _capstan_bound(tension, capstan, free)
     return tension, _node_forces(tension, unit)

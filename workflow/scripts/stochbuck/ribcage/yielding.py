@@ -19,8 +19,11 @@ total curvature, so yield shows where the curvature gathers.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from .params import CageParams, bone_section
 from .whole_rib import in_plane_moment_curvature
@@ -59,9 +62,12 @@ class YieldingJoints:
         self.backbone_nm = np.array(tables)  # (joints, KAPPA_GRID_PER_M)
         self.plastic_rad = np.zeros(len(rows))
         self._rows = np.arange(len(rows))
+        self._cached_u = None
+        self._grid_scale = self.kappa_per_rad / KAPPA_GRID_PER_M[1]  # grid steps per rad
 
     def reset(self) -> None:
         self.plastic_rad[:] = 0.0
+        self._cached_u = None  # the state whose correction _cached_n holds
 
     def _grid(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         at = np.abs(theta) * self.kappa_per_rad / KAPPA_GRID_PER_M[1]
@@ -73,23 +79,27 @@ class YieldingJoints:
         lo, hi = self.backbone_nm[self._rows, idx], self.backbone_nm[self._rows, idx + 1]
         return (1.0 - w) * lo + w * hi
 
-    def moments(self, u: np.ndarray):
-        """(rotation, moment, plastic rotation after this state) of every joint at u."""
-        theta = self.rotation @ u
-        trial = self.k_nm_per_rad * (theta - self.plastic_rad)
-        bound = self._backbone(theta)
-        over = np.abs(trial) > ROUNDING * bound
-        moment = np.where(over, np.sign(trial) * bound, trial)
-        plastic = np.where(over, theta - moment / self.k_nm_per_rad, self.plastic_rad)
-        return theta, moment, plastic
+    def _forces(self, u: np.ndarray, update: bool) -> np.ndarray:
+        r = self.rotation
+        out = np.zeros(r.shape[1])
+        _joint_forces(
+            r.indptr, r.indices, r.data, np.ascontiguousarray(u, float), self.k_nm_per_rad,
+            self._grid_scale, self.backbone_nm, self.plastic_rad,
+            update, out,
+        )  # fmt: skip
+        return out
 
     def correction_n(self, u: np.ndarray) -> np.ndarray:
-        """Free-DOF force that turns the elastic network's joint moments into the yielding ones."""
-        theta, moment, _ = self.moments(u)
-        return self.rotation_t @ (self.k_nm_per_rad * theta - moment)
+        """Free-DOF force that turns the elastic network's joint moments into the yielding ones
+        (the one commit computed when u is the state it committed)."""
+        if self._cached_u is not None and np.array_equal(u, self._cached_u):
+            return self._cached_n
+        return self._forces(u, update=False)
 
     def commit(self, u: np.ndarray) -> None:
-        self.plastic_rad = self.moments(u)[2]
+        """Take u as the new state: the joints that reach their backbone there yield."""
+        self._cached_n = self._forces(u, update=True)
+        self._cached_u = np.array(u, float)
 
     def static_terms(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Deformation theory from rest (no unloading): the free-DOF correction force at u and
@@ -109,3 +119,28 @@ class YieldingJoints:
         """The plastic rotations of a static state reached from rest (for a step that follows)."""
         self.reset()
         self.commit(u)
+
+
+@njit(cache=True)
+def _joint_forces(indptr, indices, data, u, k, scale, backbone, plastic, update, out):
+    """out += R^T (k theta - M) over the joints (rows of the CSR rotation R, theta = R u): M is
+    k (theta - plastic) bounded by the joint's backbone at |theta| (grid step 1 / scale); with
+    update, a joint on its bound takes the plastic rotation that puts it there."""
+    last = backbone.shape[1] - 2
+    for j in range(k.size):
+        theta = 0.0
+        for p in range(indptr[j], indptr[j + 1]):
+            theta += data[p] * u[indices[p]]
+        at = abs(theta) * scale[j]
+        i = min(int(at), last)
+        w = min(at - i, 1.0)
+        bound = (1.0 - w) * backbone[j, i] + w * backbone[j, i + 1]
+        moment = k[j] * (theta - plastic[j])
+        if abs(moment) > ROUNDING * bound:
+            moment = math.copysign(bound, moment)
+            if update:
+                plastic[j] = theta - moment / k[j]
+        diff = k[j] * theta - moment
+        if diff != 0.0:
+            for p in range(indptr[j], indptr[j + 1]):
+                out[indices[p]] += data[p] * diff
