@@ -80,8 +80,9 @@ def test_mid_sagittal_hub_gives_mirrored_strains(cage):
 def test_shoulder_belt_and_airbag_load_upper_outboard_and_mid_inboard_ribs(cage):
     # Thesis mechanism I: belt and airbag give an asymmetric pattern, outboard ribs 1-4 (under the
     # shoulder portion of the belt) and inboard ribs 3-6 (where it crosses to the inboard hip);
-    # the ribs outside it (inboard 1-2, the lower ribs) stay lower. Measured: outboard 1-4 peak
-    # 0.64 % (rib 2), inboard 1-2 0.35 %, inboard 3-6 peak 0.92 % (rib 5), outboard 9-12 0.12 %.
+    # the ribs outside it (inboard 1-2, the lower ribs) stay lower. Measured: outboard 1-3
+    # 0.23-0.74 %, inboard 1-2 up to 0.39 %, inboard 3-6 peak 0.94 % (rib 5), lower outboard
+    # ribs 0.05-0.09 %.
     cage.reset()
     result = cage.solve_static([BeltLoad(SHOULDER_BELT_M, 3000.0), DRIVER_AIRBAG])
     assert result.converged
@@ -112,7 +113,7 @@ def test_arm_rest_raises_lower_outboard_strains(cage):
 
 
 def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
-    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 9.33).
+    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 7.38).
     result = cal.hub_indentation(cage, 0.025)
     assert result.converged
     assert 6.0 <= result.stroke_stiffness_n_per_mm <= 10.0
@@ -120,9 +121,9 @@ def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="#17, open: the static diagonal belt gives 45.0 N/mm at 1 kN, 4.8x the hub's 9.33 "
+    reason="#17, open: the static diagonal belt gives 33.2 N/mm at 1 kN, 4.503x the hub's 7.38 "
     "N/mm per stroke: it crosses the costal arch, which rests on the abdominal contents' "
-    "bottoming beyond 40 mm (36.1 N/mm, 3.9x, without it; docs/ribcage.md)",
+    "bottoming beyond 40 mm (24.7 N/mm, 3.35x, without it; docs/ribcage.md)",
 )
 def test_belt_is_stiffer_than_hub(cage):
     # Kent et al. 2003/2004: diagonal belt loading about 3x stiffer than a 152 mm hub.
@@ -135,8 +136,8 @@ def test_belt_is_stiffer_than_hub(cage):
 def test_a_faster_belt_loads_the_chest_harder_and_the_force_relaxes(cage):
     """Table-top diagonal belt ramped to 40 mm: the thorax's contents resist a fast ramp far
     more than a slow one (measured secant 30.7 N/mm at 0.1 m/s, 56.5 N/mm at 0.8 m/s; static
-    30.1 N/mm at 40 mm), and while the deflection is held the force falls (0.70 of its ramp-end
-    value 20 ms into the hold at 0.8 m/s, 0.64 at 100 ms: the quadratic dashpots let go as the
+    30.1 N/mm at 40 mm), and while the deflection is held the force falls (0.59 of its ramp-end
+    value 20 ms into the hold at 0.8 m/s, 0.52 at 100 ms: the quadratic dashpots let go as the
     wall stops; thorax ramp-hold tests, Kent et al. 2003, Salzar et al. 2009)."""
     slow = cal.belt_ramp(cage, 0.1, 0.04, hold_s=0.0)
     fast = cal.belt_ramp(cage, 0.8, 0.04, hold_s=0.1)
@@ -155,7 +156,7 @@ def test_a_faster_belt_loads_the_chest_harder_and_the_force_relaxes(cage):
 def test_dynamic_table_top_belt_stiffness_in_kent_2004_range(cage):
     # Kent et al. 2004 table-top diagonal belt, 15 PMHS (saferhbm/validation): secant
     # stiffness 30-70 N/mm at their peak deflections of 19-58 mm. At 0.8 m/s (the rate of the
-    # SAFER HBM set-up of these tests; the paper's rate was not found) the model gives 68.0.
+    # SAFER HBM set-up of these tests; the paper's rate was not found) the model gives 56.5.
     assert 30.0 <= cal.belt_ramp(cage, 0.8, 0.04, hold_s=0.0).secant_n_per_mm <= 70.0
 
 
@@ -467,3 +468,9 @@ def test_the_thoracic_contents_take_the_wall_sooner_where_the_chest_is_shallow(c
     uniform = dataclasses.replace(cage.params, vertebral_front_x_m=float("nan"))
     other = ~abdominal_nodes(geom)
     assert np.all(bottoming_onset_m(geom, uniform)[other] * 1e3 == pytest.approx(92.0))
+
+
+def test_a_ramp_whose_end_falls_between_steps_still_reports_its_secant(cage):
+    # 40 mm at 1.2 m/s ends at 33.33 ms, between two 0.1 ms steps: the run covers that time
+    secant = cal.belt_ramp(cage, 1.2, 0.04, hold_s=0.0).secant_n_per_mm
+    assert 30.0 < secant < 120.0

@@ -209,7 +209,7 @@ def belt_ramp(
         raise ValueError("belt_ramp needs a positive rate_mps and deflection_m")
     cage.reset()
     state, ramp_end_s = BeltState(), deflection_m / rate_mps
-    n = int(round((ramp_end_s + hold_s) / dt_s))
+    n = int(np.ceil((ramp_end_s + hold_s) / dt_s - 1e-9))  # the run covers the ramp's end
     t, force, defl = (np.zeros(n) for _ in range(3))
     for k in range(n):
         target_m = min(rate_mps * k * dt_s, deflection_m)
