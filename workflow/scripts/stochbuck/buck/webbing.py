@@ -131,7 +131,8 @@ def _tensions(
     tau: float,
     dt: float,
 ) -> np.ndarray:
-    """Elastic plus strain-rate-damping tension of every segment (taut only); previous (4,
+    """Elastic plus strain-rate-damping tension of every segment (taut only), and the elastic
+    part alone; previous (4,
     n-1), the lengths and unstretched lengths one and two steps back, is updated in place.
     The spool segment (0) has no damping: the retractor law sets its force; elsewhere damping
     is bounded by the elastic force so a sudden slip cannot spike it.
@@ -145,7 +146,7 @@ def _tensions(
     c dt / m = 2, and with the one-step rate webbing and chest rang at the step frequency
     (60 km/h, -45 deg, the belt over the jugular notch: 0-8 kN from step to step)."""
     n_seg = length.shape[0]
-    tension = np.zeros(n_seg)
+    tension, elastic = np.zeros(n_seg), np.zeros(n_seg)
     inv_dt = 1.0 / dt
     i = 0
     while i < n_seg:
@@ -165,27 +166,33 @@ def _tensions(
                 continue
             t_el = ea * (stretch / u[m])
             damp = 0.0 if m == 0 else max(-t_el, min(0.5 * t_el, ea * tau * rate))
-            tension[m] = max(t_el + damp, 0.0)
+            tension[m], elastic[m] = max(t_el + damp, 0.0), t_el
         i = j + 1
-    return tension
+    return tension, elastic
 
 
 @njit(cache=True)
-def _capstan_bound(tension: np.ndarray, capstan: np.ndarray, free: np.ndarray) -> None:
-    """Holds every slip node's tension ratio within its capstan factor, in place. The slip
+def _capstan_bound(
+    tension: np.ndarray, elastic: np.ndarray, capstan: np.ndarray, free: np.ndarray
+) -> None:
+    """Holds the damping within each slip node's capstan limit, in place. The slip
     (_slip_spans) balances the elastic tensions, but the damping adds to each span its own
     share, and a span that gains or loses webbing at a node (a sudden slip, two spans merging
-    when a node lifts off) can then pull harder across a node than friction can hold (up to
-    834 N across a node of 1.001 in a 48 km/h frontal). The webbing slips until the ratio is
-    the capstan's: the larger tension falls to it (a free node, on the straight webbing, holds
-    no difference). The spool segment (0) keeps the retractor's tension."""
+    when a node lifts off) could then pull harder across a node than friction can hold (up to
+    834 N across a node of 1.001 in a 48 km/h frontal). A segment's damping is cut back until
+    its tension is within the capstan factor of its neighbour's (a free node, on the straight
+    webbing, holds no difference), but never below its elastic tension: the elastic part is
+    the slip's, and what it leaves over the limit the next step's slip moves. The spool
+    segment (0) keeps the retractor's tension."""
     n_seg = tension.shape[0]
     for j in range(n_seg - 1):  # forward: t[j + 1] <= e t[j]
         e = 1.0 if free[j] else capstan[j]
-        tension[j + 1] = min(tension[j + 1], e * tension[j])
+        floor = min(elastic[j + 1], tension[j + 1])
+        tension[j + 1] = max(floor, min(tension[j + 1], e * tension[j]))
     for j in range(n_seg - 2, 0, -1):  # backward: t[j] <= e t[j + 1]; the spool's stays
         e = 1.0 if free[j] else capstan[j]
-        tension[j] = min(tension[j], e * tension[j + 1])
+        floor = min(elastic[j], tension[j])
+        tension[j] = max(floor, min(tension[j], e * tension[j + 1]))
 
 
 @njit(cache=True)
@@ -219,6 +226,6 @@ def webbing_step(
     last = _spans(free, length.shape[0])
     capstan = _capstan_factors(unit, mu)
     _slip_spans(length, u, capstan, last, ea)
-    tension = _tensions(length, u, previous, last, ea, tau, dt)
-    _capstan_bound(tension, capstan, free)
+    tension, elastic = _tensions(length, u, previous, last, ea, tau, dt)
+    _capstan_bound(tension, elastic, capstan, free)
     return tension, _node_forces(tension, unit)
