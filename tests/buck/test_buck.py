@@ -101,7 +101,7 @@ def test_plain_belt_switches(frontal56, catalogue, cfg, basis):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="#17, open: the 56 km/h frontal's head moves 552 mm forward (563 mm with the rib "
+    reason="#17, open: the 56 km/h frontal's head moves 557 mm forward (571 mm with the rib "
     "cage): the upper torso travels far under the shoulder belt from the buck's chosen D-ring. "
     "In the Shaw et al. 2009 sled the same occupant under that D-ring went 75 mm further than "
     "the PMHS by 87 ms, under the test's own anchorage 69 mm further back it stays near their "
