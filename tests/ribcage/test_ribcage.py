@@ -249,9 +249,7 @@ def test_kroell_hub_impacts(cage):
 def test_lower_thorax_pendulum_force(cage):
     # Haffner et al. 1996: 23.5 kg, 4.3 m/s, 150 mm face on the lower right (inboard) anterior
     # thorax: peak force 2.29 +- 0.38 kN (deflection 59 +- 18 mm; see docs/ribcage.md).
-    result = cal.pendulum_impact(
-        cage, 23.5, 4.3, 0.150, centre_yz_m=(-0.07, -0.12), direction=np.array([-1.0, 0.0, 0.0])
-    )
+    result = cal.haffner_impact(cage)
     assert 2290.0 - 2 * 380.0 <= result.peak_force_n <= 2290.0 + 2 * 380.0
     assert 34.0 <= result.peak_stroke_mm <= 120.0
 
@@ -261,12 +259,8 @@ def test_side_pendulum_on_the_flank_meets_the_viano_corridor(cage):
     # at the xiphoid (as the saferhbm/validation Viano-1989 set-up has it); its digitised
     # force-deflection corridor lies between 1.5 kN (lower edge, from 70 to 80 mm) and 3.2 kN
     # (upper edge, from 50 mm on), and its force curves peak at 1.6-2.8 kN within 15-33 ms.
-    # Measured: 2.2 kN at 70 mm of stroke, a 2.9 kN peak at 91 mm and 24 ms (docs/ribcage.md).
-    angle = np.radians(30.0)
-    toward_spine = np.array([-np.sin(angle), -np.cos(angle), 0.0])  # from the outboard side
-    result = cal.pendulum_impact(
-        cage, 23.4, 4.4, 0.150, centre_yz_m=(0.0, -0.125), direction=toward_spine
-    )
+    # Measured: 1.97 kN at 70 mm of stroke, a 2.66 kN peak at 93 mm and 24 ms (docs/ribcage.md).
+    result = cal.viano_impact(cage)
     assert result.status == "ok"
     at_70mm = result.force_n[int(np.argmax(result.stroke_mm >= 70.0))]
     assert 1500.0 <= at_70mm <= 3200.0

@@ -132,8 +132,8 @@ def _tensions(
     dt: float,
 ) -> np.ndarray:
     """Elastic plus strain-rate-damping tension of every segment (taut only), and the elastic
-    part alone; previous (4,
-    n-1), the lengths and unstretched lengths one and two steps back, is updated in place.
+    part alone; previous (4, n-1), the lengths and unstretched lengths one and two steps back,
+    is updated in place.
     The spool segment (0) has no damping: the retractor law sets its force; elsewhere damping
     is bounded by the elastic force so a sudden slip cannot spike it.
     The strain rate is the span's (last: _spans): the webbing either side of a node off the

@@ -313,10 +313,9 @@ class RibCage:
         self._set_state(self._u, np.zeros(net.n_free))
         converged, it = False, 0
         u = self._u
-        residual, tangent, load = self._static_residual(loads, u)
+        residual, tangent, dk, load = self._static_residual(loads, u)
         norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
-            _, dk = self.yielding.static_terms(u)
             if dk.any():
                 y = self.yielding
                 matrix = (
@@ -335,7 +334,7 @@ class RibCage:
                     break
                 du = 0.5 * du
             u = u + du  # the cage is in this state: the last trial's
-            (residual, tangent, load), norm = trial, trial_norm
+            (residual, tangent, dk, load), norm = trial, trial_norm
             if converged:
                 break
         self.last_load = load
@@ -353,19 +352,21 @@ class RibCage:
             load=self.last_load,
         )
 
-    def _static_residual(self, loads, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, LoadResult]:
+    def _static_residual(self, loads, u: np.ndarray):
         """Out-of-balance force (free DOFs, N) at displacement u, the diagonal of the contact
-        and bottoming tangent stiffness there (N/m) and the loads' result. Leaves the cage in
-        state u."""
+        and bottoming tangent stiffness there (N/m), the yielding joints' tangent less their
+        elastic stiffness (N m/rad, yielding.static_terms) and the loads' result. Leaves the
+        cage in state u."""
         self._set_state(u, self._v)
         load = self.evaluate_loads(loads)
         support_n, tangent = self._bottoming(u)
         residual = load.forces_n[self._free_nodes].reshape(-1) + support_n
         residual -= self.network.stiffness @ u
-        residual += self.yielding.static_terms(u)[0]
+        yield_n, yield_dk = self.yielding.static_terms(u)
+        residual += yield_n
         if load.stiffness_n_per_m is not None:
             tangent = tangent + load.stiffness_n_per_m[self._free_nodes].reshape(-1)
-        return residual, tangent, load
+        return residual, tangent, yield_dk, load
 
     def _bottoming(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The contents' push on nodes deeper than their bottoming onset (free-DOF forces, N:

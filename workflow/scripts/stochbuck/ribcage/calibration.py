@@ -14,8 +14,9 @@ numbers, so tests, docs/ribcage.md and the benchmark use the same definitions:
   hub_ramp_secant_n_per_mm  the 152 mm hub driven into the chest at a set rate, spine fixed
                     (Kent et al. 2004 table-top hub tests);
   pendulum_impact   rigid impactor of given mass and speed against a free-back thorax whose spine
-                    is a rigid mass (Kroell et al. 1971/1974 hub impacts; Haffner et al. 1996 lower
-                    thorax impacts);
+                    is a rigid mass (Kroell et al. 1971/1974 hub impacts; `haffner_impact`,
+                    Haffner et al. 1996 lower thorax impacts; `viano_impact`, Viano et al. 1989
+                    side impacts);
   deflection_at_risk  chest deflection (% of chest depth) at which P(NFR >= 1) reaches a level for
                     an age, scaling a static load case (Kent et al. 2003: 50 % at ~35 % for age 30,
                     ~13 % for age 70);
@@ -273,6 +274,24 @@ def pendulum_impact(
             t, force, stroke, defl = t[: k + 1], force[: k + 1], stroke[: k + 1], defl[: k + 1]
             break
     return ImpactResult(t, force, stroke, defl, cage.peak_rib_strain_array(), cage.status)
+
+
+def haffner_impact(cage: RibCage) -> ImpactResult:
+    """Haffner et al. 1996's lower-thorax pendulum: 23.5 kg at 4.3 m/s, a 150 mm face on the
+    lower inboard (right) anterior thorax, along -x."""
+    return pendulum_impact(
+        cage, 23.5, 4.3, 0.150, centre_yz_m=(-0.07, -0.12), direction=np.array([-1.0, 0.0, 0.0])
+    )
+
+
+def viano_impact(cage: RibCage) -> ImpactResult:
+    """Viano et al. 1989's side pendulum: 23.4 kg at 4.4 m/s, a 150 mm face at the xiphoid,
+    from the outboard side 30 deg forward of lateral (the saferhbm/validation set-up)."""
+    angle = np.radians(30.0)
+    toward_spine = np.array([-np.sin(angle), -np.cos(angle), 0.0])
+    return pendulum_impact(
+        cage, 23.4, 4.4, 0.150, centre_yz_m=(0.0, -0.125), direction=toward_spine
+    )
 
 
 def any_fracture_probability(

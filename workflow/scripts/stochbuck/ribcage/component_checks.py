@@ -56,21 +56,13 @@ def _model_values(cage: RibCage) -> dict:
             r.peak_force_n / 1e3,
             r.peak_stroke_mm,
         )
-    r = cal.pendulum_impact(
-        cage, 23.5, 4.3, 0.150, centre_yz_m=(-0.07, -0.12), direction=np.array([-1.0, 0.0, 0.0])
-    )
+    r = cal.haffner_impact(cage)
     out["haffner_force"], out["haffner_stroke"] = r.peak_force_n / 1e3, r.peak_stroke_mm
-    angle = np.radians(30.0)  # 30 deg forward of lateral, from the outboard side
-    toward_spine = np.array([-np.sin(angle), -np.cos(angle), 0.0])
-    r = cal.pendulum_impact(
-        cage, 23.4, 4.4, 0.150, centre_yz_m=(0.0, -0.125), direction=toward_spine
-    )
+    r = cal.viano_impact(cage)
     out["viano_force_at_70mm"] = r.force_n[int(np.argmax(r.stroke_mm >= 70.0))] / 1e3
     out["viano_peak_force"] = r.peak_force_n / 1e3
-    kindig = whole_rib.kindig_2009_check(cage)
-    out["kindig_fracture_probability"] = float(
-        kindig["plastic_p_fracture"].mean()
-    )  # the yielding cortex
+    yielding = whole_rib.kindig_2009_check(cage)["plastic_p_fracture"]  # the model's cortex
+    out["kindig_fracture_probability"] = float(yielding.mean())
     return out
 
 

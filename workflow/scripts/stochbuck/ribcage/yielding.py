@@ -70,7 +70,7 @@ class YieldingJoints:
         self._cached_u = None  # the state whose correction _cached_n holds
 
     def _grid(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        at = np.abs(theta) * self.kappa_per_rad / KAPPA_GRID_PER_M[1]
+        at = np.abs(theta) * self._grid_scale
         idx = np.minimum(at.astype(int), len(KAPPA_GRID_PER_M) - 2)
         return idx, np.minimum(at - idx, 1.0)
 
@@ -110,8 +110,7 @@ class YieldingJoints:
         moment = np.where(yielded, np.sign(theta) * bound, self.k_nm_per_rad * theta)
         idx, _ = self._grid(theta)
         slope = self.backbone_nm[self._rows, idx + 1] - self.backbone_nm[self._rows, idx]
-        tangent = np.where(yielded, slope / KAPPA_GRID_PER_M[1] * self.kappa_per_rad, 0.0)
-        tangent = np.where(yielded, tangent, self.k_nm_per_rad)
+        tangent = np.where(yielded, slope * self._grid_scale, self.k_nm_per_rad)
         force = self.rotation_t @ (self.k_nm_per_rad * theta - moment)
         return force, tangent - self.k_nm_per_rad
 
