@@ -51,11 +51,11 @@ geometry:
   # makes the lower costal arch one piece): two cartilage links of cartilage stiffness per pair.
   interchondral_levels: [[5, 6], [6, 7], [7, 8], [8, 9]]
   # --- discretisation -----------------------------------------------------------------------------
-  # Converged segment length: refining 10 -> 7.5 mm moves the diagonal-belt stiffness, the Kent
-  # 50 %-risk deflections, the Cavanaugh and Kroell hub responses by 0.5-2 % (docs/ribcage.md,
-  # "Discretisation").
-  bone_segment_mm: 10.0
-  cartilage_segment_mm: 10.0
+  # Converged segment length, set by the yielded rib strain (docs/ribcage.md, "Discretisation"):
+  # the static diagonal belt's peak strain at 21 % deflection is 1.47 / 1.65 / 1.63 % at
+  # 10 / 7.5 / 5 mm segments; the belt, hub and pendulum stiffnesses are converged from 10 mm on
+  bone_segment_mm: 7.5
+  cartilage_segment_mm: 7.5
   # --- skin / load surface ------------------------------------------------------------------------
   soft_tissue_mm: 20.0       # chosen: minimum flesh over the rib cage (skin offset of every node
                              # along its outward normal; loads act on the skin points)
