@@ -81,8 +81,8 @@ def test_shoulder_belt_and_airbag_load_upper_outboard_and_mid_inboard_ribs(cage)
     # Thesis mechanism I: belt and airbag give an asymmetric pattern, outboard ribs 1-4 (under the
     # shoulder portion of the belt) and inboard ribs 3-6 (where it crosses to the inboard hip);
     # the ribs outside it (inboard 1-2, the lower ribs) stay lower. Measured: outboard 1-3
-    # 0.23-0.74 %, inboard 1-2 up to 0.39 %, inboard 3-6 peak 0.94 % (rib 5), lower outboard
-    # ribs 0.05-0.09 %.
+    # 0.23-0.76 %, inboard 1-2 up to 0.39 %, inboard 3-6 peak 0.92 % (rib 5), lower outboard
+    # ribs 0.05-0.10 %.
     cage.reset()
     result = cage.solve_static([BeltLoad(SHOULDER_BELT_M, 3000.0), DRIVER_AIRBAG])
     assert result.converged
@@ -113,7 +113,7 @@ def test_arm_rest_raises_lower_outboard_strains(cage):
 
 
 def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
-    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 7.38).
+    # Cavanaugh et al. 1988: 6-10 N/mm at the sternum over 25 mm of hub stroke (measured 7.32).
     result = cal.hub_indentation(cage, 0.025)
     assert result.converged
     assert 6.0 <= result.stroke_stiffness_n_per_mm <= 10.0
@@ -121,7 +121,7 @@ def test_hub_quasi_static_stiffness_in_cavanaugh_range(cage):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="#17, open: the static diagonal belt gives 33.2 N/mm at 1 kN, 4.503x the hub's 7.38 "
+    reason="#17, open: the static diagonal belt gives 33.2 N/mm at 1 kN, 4.54x the hub's 7.32 "
     "N/mm per stroke: it crosses the costal arch, which rests on the abdominal contents' "
     "bottoming beyond 40 mm (24.7 N/mm, 3.35x, without it; docs/ribcage.md)",
 )

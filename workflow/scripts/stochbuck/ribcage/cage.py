@@ -305,25 +305,19 @@ class RibCage:
 
     def solve_static(self, loads, max_iterations: int = 100, tol_m: float = 1e-7) -> StaticResult:
         """Static equilibrium K u = f(u) + f_bottoming(u) under `loads`, so the static cage is the
-        one the dynamic step integrates. Newton steps with the diagonal tangent stiffness of the
-        contacts and the bottoming, each step halved until the residual falls (contact and
-        bottoming are piecewise linear: a full step can jump across a kink and back). Leaves the
-        cage at rest in that state and records its peaks."""
+        one the dynamic step integrates. Newton steps with the tangent stiffness of the contacts
+        and the bottoming (a 3x3 block per node) and of the yielding joints, each step halved
+        until the residual falls (contact and bottoming are piecewise linear: a full step can
+        jump across a kink and back). Leaves the cage at rest in that state and records its
+        peaks."""
         net = self.network
         self._set_state(self._u, np.zeros(net.n_free))
         converged, it = False, 0
         u = self._u
-        residual, tangent, dk, load = self._static_residual(loads, u)
+        residual, blocks, dk, load = self._static_residual(loads, u)
         norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
-            if dk.any():
-                y = self.yielding
-                matrix = (
-                    net.stiffness + sp.diags(tangent) + y.rotation_t @ sp.diags(dk) @ y.rotation
-                )
-                solver = EnvelopeSPD(sp.csr_matrix(matrix), net.dof_order())
-            else:
-                solver = net.static_solver(tangent if tangent.any() else None)
+            solver = EnvelopeSPD(self._static_tangent(blocks, dk), net.dof_order())
             du = solver.solve(residual)
             # converged on the full Newton step: a halved one is small without being a solution
             converged = bool(np.max(np.abs(du)) < tol_m)
@@ -334,7 +328,7 @@ class RibCage:
                     break
                 du = 0.5 * du
             u = u + du  # the cage is in this state: the last trial's
-            (residual, tangent, dk, load), norm = trial, trial_norm
+            (residual, blocks, dk, load), norm = trial, trial_norm
             if converged:
                 break
         self.last_load = load
@@ -353,32 +347,49 @@ class RibCage:
         )
 
     def _static_residual(self, loads, u: np.ndarray):
-        """Out-of-balance force (free DOFs, N) at displacement u, the diagonal of the contact
-        and bottoming tangent stiffness there (N/m), the yielding joints' tangent less their
-        elastic stiffness (N m/rad, yielding.static_terms) and the loads' result. Leaves the
-        cage in state u."""
+        """Out-of-balance force (free DOFs, N) at displacement u, the contact and bottoming
+        tangent stiffness there ((free nodes, 3, 3) blocks, N/m), the yielding joints' tangent
+        less their elastic stiffness (N m/rad, yielding.static_terms) and the loads' result.
+        Leaves the cage in state u."""
         self._set_state(u, self._v)
         load = self.evaluate_loads(loads)
-        support_n, tangent = self._bottoming(u)
+        support_n, blocks = self._bottoming(u)
         residual = load.forces_n[self._free_nodes].reshape(-1) + support_n
         residual -= self.network.stiffness @ u
         yield_n, yield_dk = self.yielding.static_terms(u)
         residual += yield_n
         if load.stiffness_n_per_m is not None:
-            tangent = tangent + load.stiffness_n_per_m[self._free_nodes].reshape(-1)
-        return residual, tangent, yield_dk, load
+            blocks = blocks + load.stiffness_n_per_m[self._free_nodes]
+        return residual, blocks, yield_dk, load
+
+    def _static_tangent(self, blocks: np.ndarray, dk: np.ndarray) -> sp.csr_matrix:
+        """K plus the per-node tangent blocks plus the yielding joints' tangent change."""
+        n = len(blocks)
+        dof = 3 * np.arange(n)[:, None] + np.arange(3)
+        rows = np.broadcast_to(dof[:, :, None], (n, 3, 3)).reshape(-1)
+        cols = np.broadcast_to(dof[:, None, :], (n, 3, 3)).reshape(-1)
+        size = self.network.n_free
+        matrix = self.network.stiffness + sp.csr_matrix(
+            (blocks.reshape(-1), (rows, cols)), shape=(size, size)
+        )
+        if dk.any():
+            y = self.yielding
+            matrix = matrix + y.rotation_t @ sp.diags(dk) @ y.rotation
+        return sp.csr_matrix(matrix)
 
     def _bottoming(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The contents' push on nodes deeper than their bottoming onset (free-DOF forces, N:
-        the dynamic step's own kernel) and the diagonal of its tangent stiffness (N/m)."""
+        the dynamic step's own kernel) and its tangent stiffness ((free nodes, 3, 3), N/m)."""
         arr = self._arrays
-        force, diagonal = np.zeros_like(u), np.zeros_like(u)
+        force = np.zeros_like(u)
+        blocks = np.zeros((len(u) // 3, 3, 3))
         add_bottoming(arr, u, force)
         inward = -np.einsum("ij,ij->i", u[arr.bottom_slots], arr.bottom_normal)
         active = inward > arr.bottom_onset_m
         normal = arr.bottom_normal[active]
-        np.add.at(diagonal, arr.bottom_slots[active], arr.bottom_k[active, None] * normal**2)
-        return force, diagonal
+        k_nnt = arr.bottom_k[active, None, None] * normal[:, :, None] * normal[:, None, :]
+        np.add.at(blocks, arr.bottom_slots[active, 0] // 3, k_nnt)
+        return force, blocks
 
     # --- outputs ------------------------------------------------------------------------------------
 

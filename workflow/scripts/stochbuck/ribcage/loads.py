@@ -48,7 +48,8 @@ class LoadResult:
     direct_moment_nm: np.ndarray = field(default_factory=lambda: np.zeros(3))
     force_n: np.ndarray = field(default_factory=lambda: np.zeros(3))  # applied resultant
     moment_nm: np.ndarray = field(default_factory=lambda: np.zeros(3))  # about the origin
-    # Diagonal load stiffness per node and axis (N/m), for the static solver's Newton steps.
+    # Load tangent stiffness per node (n, 3, 3), -dF/dx (N/m), for the static solver's Newton
+    # steps: a pressing force along d gives k d d^T (its change of direction is left out).
     stiffness_n_per_m: np.ndarray | None = None
     in_contact: bool = False
 
@@ -171,9 +172,9 @@ def _contact_result(geom, positions, velocities, active, penetration, direction,
     closing = -np.sum(velocities[idx] * d, axis=1)
     pressure = np.maximum(pressure + damping * np.maximum(closing, 0.0), 0.0)
     forces = np.zeros_like(positions)
-    stiffness = np.zeros_like(positions)
+    stiffness = np.zeros((len(positions), 3, 3))
     forces[idx] = (pressure * area)[:, None] * d
-    stiffness[idx] = (k_tan * area)[:, None] * d**2
+    stiffness[idx] = (k_tan * area)[:, None, None] * d[:, :, None] * d[:, None, :]
     return load_result(forces, positions, stiffness=stiffness)
 
 
@@ -392,9 +393,9 @@ def belt_loads(
     push = np.zeros(len(route.s_pts))  # flesh reaction per stretch (N)
     push[contact] = route.k_bin[contact] * (ground[contact] - x[contact])
     forces = np.zeros((n, 3))
-    stiffness = np.zeros((n, 3))
+    stiffness = np.zeros((n, 3, 3))
     forces[nodes, 0] = -push[node_bin] * route.share
-    stiffness[nodes, 0] = np.where(contact[node_bin], route.k_bin[node_bin] * route.share, 0.0)
+    stiffness[nodes, 0, 0] = np.where(contact[node_bin], route.k_bin[node_bin] * route.share, 0.0)
     direct_f, direct_m = _support_reactions(geom, route, path, x, tension_n, forces)
     return load_result(forces, positions, direct_f, direct_m, stiffness)
 
@@ -520,8 +521,9 @@ def airbag_loads(
     forces[inside] = -(pressure_pa * weight * geom.area_m2[inside])[:, None] * geom.normal[inside]
     # in the edge band the load falls as the skin recedes: a spring p A / edge along the normal
     k_edge = np.where(depth[touch] < edge_m, pressure_pa * geom.area_m2[inside] / edge_m, 0.0)
-    stiffness = np.zeros((n, 3))
-    stiffness[inside] = k_edge[:, None] * geom.normal[inside] ** 2
+    stiffness = np.zeros((n, 3, 3))
+    normal = geom.normal[inside]
+    stiffness[inside] = k_edge[:, None, None] * normal[:, :, None] * normal[:, None, :]
     return load_result(forces, positions, stiffness=stiffness)
 
 
