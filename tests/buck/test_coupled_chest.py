@@ -212,12 +212,14 @@ def test_a_node_next_to_a_long_segment_is_lifted_onto_the_chord_not_past_it():
 
 def test_the_webbing_only_pushes_on_the_chest(frontal_run, cfg):
     """48 km/h frontal, nominal restraints: over the whole run the belt's node forces on the
-    thorax have almost no outward part along the chest's surface normal (largest 238 N, at
-    125 ms, of a node over the abdomen, projected here onto the chest's shapes). Before the webbing's lift-off was solved to the
-    chord, concave nodes pulled the thorax outward by up to 2.6 kN while the rib cage took only
-    their neighbours' push; before the webbing's damping was held to the capstan limit, a span
-    that gained webbing when its neighbour lifted off pulled a node over the lower sternum
-    outward by 434 N for two steps."""
+    thorax have almost no outward part along the chest's surface normal (largest 84 N, at
+    81 ms, of a node over the abdomen, projected here onto the chest's shapes). Before the
+    webbing's lift-off was solved to the chord, concave nodes pulled the thorax outward by up to
+    2.6 kN while the rib cage took only their neighbours' push; before the webbing's damping was
+    held to the capstan limit, a span that gained webbing when its neighbour lifted off pulled a
+    node over the lower sternum outward by 434 N for two steps, and while only a damping above
+    the limit was cut, a span slackened by its damper after a slip pulled a bridging node there
+    outward by 371 N (7.5 mm cage)."""
     arrays = frontal_run.thorax.as_arrays()
     outward, surface = [], np.empty(3)
     for k in range(len(arrays["t_s"])):

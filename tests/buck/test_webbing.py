@@ -138,3 +138,29 @@ def test_the_damped_tensions_keep_every_node_within_its_capstan_limit():
     assert tension[0] == pytest.approx(2000.0, rel=1e-3)
     assert tension[1] == pytest.approx(min(cap[0] * tension[0], cap[1] * tension[2]), rel=1e-9)
     assert tension[1] / tension[2] <= cap[1] * (1.0 + 1e-12)
+
+
+def test_a_segment_slackened_by_its_damper_is_raised_to_the_capstan_limit():
+    """The same chain, its middle segment shortened fast over the last two steps (from 3 kN):
+    its damper alone would take 0.5-1 x 2 kN off it, so the webbing either side would pull
+    across the nodes by more than friction holds (a 48 km/h frontal pulled a bridging node
+    over the lower sternum outward by 371 N that way). Bounded, the middle tension rises to
+    the spool side's over its capstan factor and stays within both nodes' limits."""
+    turn = math.radians(1.0)
+    nodes = np.array(
+        [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.1 * math.sin(turn), 0.0], [0.3, 0.0, 0.0]]
+    )
+    length, unit = webbing.segments(nodes)
+    u = length / (1.0 + 2000.0 / EA_N)
+    earlier = u * (1.0 + 2000.0 / EA_N)
+    earlier[1] = u[1] * (1.0 + 3000.0 / EA_N)  # the middle one relaxed from 3 kN
+    previous = np.array([earlier, u, earlier, u])
+    mu = np.array([0.3, 0.3])
+    tension, _ = webbing.webbing_step(
+        length, unit, u.copy(), previous, mu, np.zeros(2, bool), EA_N, 2e-3, 2e-4
+    )
+    cap = webbing._capstan_factors(unit, mu)
+    assert tension[0] == pytest.approx(2000.0, rel=1e-3)
+    assert tension[1] == pytest.approx(tension[0] / cap[0], rel=1e-9)
+    assert tension[1] <= 2000.0 * (1.0 + 1e-3)  # never past its elastic part
+    assert tension[2] / tension[1] <= cap[1] * (1.0 + 1e-12)

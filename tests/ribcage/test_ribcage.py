@@ -271,12 +271,12 @@ def test_side_pendulum_on_the_flank_meets_the_viano_corridor(cage):
 def test_older_occupant_fractures_at_lower_deflection(cage):
     # Kent et al. 2003: 50 % risk of any rib fracture at ~35 % chest deflection at age 30 and
     # ~13 % at age 70. The costovertebral stiffness is calibrated on the age-30 point and ends on
-    # its near-pinned bound (measured 32.1 %); the strain-based risk keeps the direction of the
-    # age effect (27.0 % at 70).
+    # its near-pinned bound (measured 30.3 %); the strain-based risk keeps the direction of the
+    # age effect (25.6 % at 70).
     fit = risk.fit_weibull()
     young = cal.deflection_at_risk(cage, 30.0, "belt", fit=fit)
     old = cal.deflection_at_risk(cage, 70.0, "belt", fit=fit)
-    assert young == pytest.approx(32.1, abs=1.0)
+    assert young == pytest.approx(30.3, abs=1.0)
     assert 5.0 <= old < young
 
 
@@ -284,11 +284,11 @@ def test_costovertebral_calibration_reproduces_the_configured_value():
     # The calibration of docs/calibration.md, rerun: the yielding ribs reach Kent et al. 2003's
     # 35 % at age 30 at no rib-head stiffness within the bounds (a stiffer head strains the ribs
     # more per deflection), so the search returns the lower bound, the configured value, with
-    # its residual (measured -2.9 points).
+    # its residual (measured -4.7 points).
     result = cal.calibrate_costovertebral(fit=risk.fit_weibull())
     assert result.at_bound and result.scale == 1.0
     assert result.stiffness_nm_per_rad == pytest.approx(10.4)
-    assert -4.0 < result.residual_pct < 0.0
+    assert -5.5 < result.residual_pct < -3.5
 
 
 def test_belt_strains_at_fracture_compressions_match_in_situ_rib_gauges(cage):

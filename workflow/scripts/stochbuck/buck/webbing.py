@@ -179,20 +179,28 @@ def _capstan_bound(
     (_slip_spans) balances the elastic tensions, but the damping adds to each span its own
     share, and a span that gains or loses webbing at a node (a sudden slip, two spans merging
     when a node lifts off) could then pull harder across a node than friction can hold (up to
-    834 N across a node of 1.001 in a 48 km/h frontal). A segment's damping is cut back until
-    its tension is within the capstan factor of its neighbour's (a free node, on the straight
-    webbing, holds no difference), but never below its elastic tension: the elastic part is
-    the slip's, and what it leaves over the limit the next step's slip moves. The spool
-    segment (0) keeps the retractor's tension."""
+    834 N across a node of 1.001 in a 48 km/h frontal, 680 N from a span slackened by 700 N of
+    negative damping). Each segment's damping is moved towards zero, cutting a tension above
+    its neighbour's capstan band and raising one below it, until the two are within the
+    capstan factor of each other (a free node, on the straight webbing, holds no difference);
+    a tension never passes its elastic part, which is the slip's, and what that leaves over
+    the limit the next step's slip moves. The spool segment (0) keeps the retractor's
+    tension."""
     n_seg = tension.shape[0]
-    for j in range(n_seg - 1):  # forward: t[j + 1] <= e t[j]
+    for j in range(n_seg - 1):  # forward: t[j] / e <= t[j + 1] <= e t[j]
         e = 1.0 if free[j] else capstan[j]
-        floor = min(elastic[j + 1], tension[j + 1])
-        tension[j + 1] = max(floor, min(tension[j + 1], e * tension[j]))
-    for j in range(n_seg - 2, 0, -1):  # backward: t[j] <= e t[j + 1]; the spool's stays
+        tension[j + 1] = _towards_band(tension[j + 1], elastic[j + 1], tension[j], e)
+    for j in range(n_seg - 2, 0, -1):  # backward: t[j + 1] / e <= t[j] <= e t[j + 1]
         e = 1.0 if free[j] else capstan[j]
-        floor = min(elastic[j], tension[j])
-        tension[j] = max(floor, min(tension[j], e * tension[j + 1]))
+        tension[j] = _towards_band(tension[j], elastic[j], tension[j + 1], e)
+
+
+@njit(cache=True)
+def _towards_band(t: float, t_elastic: float, neighbour: float, e: float) -> float:
+    """t moved into [neighbour / e, e neighbour] without passing its elastic part t_elastic
+    (only the damping between the two changes)."""
+    lo, hi = min(t, t_elastic), max(t, t_elastic)
+    return min(hi, max(lo, min(max(t, neighbour / e), e * neighbour)))
 
 
 @njit(cache=True)
