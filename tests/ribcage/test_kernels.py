@@ -216,14 +216,15 @@ def test_point_force_off_the_skin_goes_to_the_thorax_and_sums_leave_the_parts_al
 
 def test_the_static_solve_s_bottoming_tangent_is_the_step_force_s_derivative(cage):
     """The static solve takes the contents' support from the step kernel itself and adds its
-    tangent for the Newton steps: the tangent's diagonal is the force's derivative (a central
-    difference of the kernel's force), and only nodes deeper than their onset feel either."""
+    tangent for the Newton steps: each node's 3x3 tangent block is the force's derivative (a
+    central difference of the kernel's force, the off-axis terms included), and only nodes
+    deeper than their onset feel either."""
     from stochbuck.ribcage.kernels import add_bottoming
 
     arrays = cage._arrays
     rng = np.random.default_rng(3)
     u = 0.06 * rng.normal(size=cage.network.n_free)
-    force, tangent = cage._bottoming(u)
+    force, blocks = cage._bottoming(u)
     step_n = np.zeros_like(u)
     add_bottoming(arrays, u, step_n)
     np.testing.assert_array_equal(force, step_n)
@@ -231,14 +232,20 @@ def test_the_static_solve_s_bottoming_tangent_is_the_step_force_s_derivative(cag
     deep = -np.einsum("ij,ij->i", u[arrays.bottom_slots], arrays.bottom_normal)
     active = deep > arrays.bottom_onset_m + 1e-6  # clear of the kink for the difference
     shallow = arrays.bottom_slots[deep < arrays.bottom_onset_m]
-    assert not force[shallow].any() and not tangent[shallow].any()
+    assert not force[shallow].any() and not blocks[shallow[:, 0] // 3].any()
     h = 1e-8
-    for dof in arrays.bottom_slots[active].reshape(-1)[:30]:
-        plus, minus = np.zeros_like(u), np.zeros_like(u)
-        up, um = u.copy(), u.copy()
-        up[dof] += h
-        um[dof] -= h
-        add_bottoming(arrays, up, plus)
-        add_bottoming(arrays, um, minus)
-        derivative = -(plus[dof] - minus[dof]) / (2.0 * h)  # restoring: force falls as u grows
-        assert tangent[dof] == pytest.approx(derivative, rel=1e-5, abs=1e-3)
+    off_axis = 0.0
+    for slots in arrays.bottom_slots[active][:10]:
+        for axis, dof in enumerate(slots):
+            plus, minus = np.zeros_like(u), np.zeros_like(u)
+            up, um = u.copy(), u.copy()
+            up[dof] += h
+            um[dof] -= h
+            add_bottoming(arrays, up, plus)
+            add_bottoming(arrays, um, minus)
+            # restoring: the force falls as u grows
+            derivative = -(plus[slots] - minus[slots]) / (2.0 * h)
+            column = blocks[slots[0] // 3, :, axis]
+            np.testing.assert_allclose(column, derivative, rtol=1e-5, atol=1e-3)
+            off_axis = max(off_axis, np.abs(np.delete(column, axis)).max())
+    assert off_axis > 1e3  # the block couples the axes (N/m): a diagonal alone would miss it
