@@ -187,7 +187,7 @@ def test_a_faster_hub_loads_the_chest_harder(cage):
 @pytest.mark.xfail(
     strict=True,
     reason="#17: with the rib heads on their near-pinned calibration bound the model's hub at "
-    "0.8 m/s gives 15.0 N/mm at 40 mm against the PMHS 17-44 (docs/calibration.md)",
+    "0.8 m/s gives 15.1 N/mm at 40 mm against the PMHS 17-44 (docs/calibration.md)",
 )
 def test_table_top_hub_at_crash_rate_in_kent_2004_range(cage):
     # Kent et al. 2004 table-top 152 mm hub, the same 15 PMHS as the belt (saferhbm/validation
