@@ -77,7 +77,7 @@ def test_the_chest_deflects_under_the_belt_in_the_range_of_restrained_pmhs(front
 
 def test_deflection_rises_with_belt_force(catalogue, cfg, basis, cage):
     """Plain belt (no pretensioner, limiter or airbag), 30 and 48 km/h: the belt force and the
-    chest deflection rise together (measured 4.7 -> 7.6 kN, 36.0 -> 57.5 mm)."""
+    chest deflection rise together (measured 4.9 -> 7.6 kN, 42.7 -> 59.0 mm)."""
     plain = {"airbag_enabled": False, "pretensioner_enabled": False, "limiter_enabled": False}
     low = run_sample(_frontal(catalogue, 30.0, **plain), cfg, basis, rib_cage=cage).peaks
     high = run_sample(_frontal(catalogue, 48.0, **plain), cfg, basis, rib_cage=cage).peaks
@@ -107,7 +107,7 @@ def test_chest_compression_feeds_back_on_the_belt(catalogue, cfg, basis, cage):
     """48 km/h frontal, plain belt: the same crash with a rigid thorax. The deforming chest
     takes up belt length, so the thorax travels further forward (more than 5 mm). The head's
     excursion is not asserted: it follows the neck and spine flexion as much as the belt
-    (measured: thorax 311 mm coupled against 281 mm rigid, head 559 against 521 mm)."""
+    (measured: thorax 313 mm coupled against 284 mm rigid, head 569 against 528 mm)."""
     plain = {"airbag_enabled": False, "pretensioner_enabled": False, "limiter_enabled": False}
     sample = _frontal(catalogue, **plain)
     coupled = run_sample(sample, cfg, basis, rib_cage=cage)
@@ -125,8 +125,8 @@ def test_the_airbag_pushes_less_on_a_chest_that_gives_way(frontal_run, catalogue
     """48 km/h frontal, nominal restraints: the bag's contact spheres on the thorax sit back by
     the chest's compression under the bag, so the bag pushes the chest with less than the rigid
     thorax of the same crash (the chest's bag load as the rib cage records it, measured peaks
-    2.99 against 3.73 kN; the bag's total, which the head's push peaks later, 3.26 against
-    3.58 kN)."""
+    2.93 against 3.77 kN; the bag's total, which the head's push peaks later, 3.25 against
+    3.62 kN)."""
     rigid = run_sample(_frontal(catalogue), cfg, basis)
 
     def chest_bag_peak_n(result):
@@ -138,7 +138,7 @@ def test_the_airbag_pushes_less_on_a_chest_that_gives_way(frontal_run, catalogue
 
 def test_the_door_is_touched_only_when_the_occupant_reaches_it(catalogue, cfg, basis, cage):
     """A 30 km/h frontal keeps the torso off the door; at -45 deg it strikes the side structure
-    (measured 0 against 3.5 kN)."""
+    (measured 0 against 3.1 kN)."""
     frontal = run_sample(_frontal(catalogue, 30.0), cfg, basis, rib_cage=cage).peaks
     oblique = run_sample(cell_sample(catalogue, 30.0, -45.0), cfg, basis, rib_cage=cage).peaks
     assert frontal["side_structure_force_kn"] < oblique["side_structure_force_kn"]
