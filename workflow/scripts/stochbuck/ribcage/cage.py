@@ -317,7 +317,10 @@ class RibCage:
         residual, blocks, dk, load = self._static_residual(loads, u)
         norm = float(np.linalg.norm(residual))
         for it in range(1, max_iterations + 1):
-            solver = EnvelopeSPD(self._static_tangent(blocks, dk), net.dof_order())
+            if blocks.any() or dk.any():
+                solver = EnvelopeSPD(self._static_tangent(blocks, dk), net.dof_order())
+            else:
+                solver = net.static_solver()
             du = solver.solve(residual)
             # converged on the full Newton step: a halved one is small without being a solution
             converged = bool(np.max(np.abs(du)) < tol_m)

@@ -268,13 +268,11 @@ class Network:
             self._step_cache[key] = EnvelopeSPD(self.step_matrix(dt_s), self.dof_order())
         return self._step_cache[key]
 
-    def static_solver(self, extra_diagonal: np.ndarray | None = None) -> EnvelopeSPD:
-        """Factorised K (+ a diagonal, e.g. contact stiffness in a Newton step)."""
-        if extra_diagonal is None:
-            if "static" not in self._step_cache:
-                self._step_cache["static"] = EnvelopeSPD(self.stiffness, self.dof_order())
-            return self._step_cache["static"]
-        return EnvelopeSPD(self.stiffness + sp.diags(extra_diagonal), self.dof_order())
+    def static_solver(self) -> EnvelopeSPD:
+        """Factorised K, for a static step with no contact or yield tangent (cached)."""
+        if "static" not in self._step_cache:
+            self._step_cache["static"] = EnvelopeSPD(self.stiffness, self.dof_order())
+        return self._step_cache["static"]
 
 
 class EnvelopeSPD:
