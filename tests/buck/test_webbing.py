@@ -111,13 +111,10 @@ def test_moment_sum_is_the_sum_of_cross_products():
     )
 
 
-def test_the_damped_tensions_keep_every_node_within_its_capstan_limit():
+def _three_segment_step(middle_earlier_n: float):
     """A nearly straight chain of three segments through two slip nodes (the webbing turns by
-    1 and 2 deg, mu 0.3: capstan factors 1.005 and 1.010), all at 2 kN elastic; the middle segment stretched fast over the
-    last two steps, so its damper alone would add 0.5 x 2 kN. Friction at a node holds at most
-    the capstan ratio, so the webbing slips there: the middle tension falls to the capstan
-    factor times the last segment's (it was 1.5 x before the bound), and the spool segment
-    keeps its tension."""
+    1 and 2 deg, mu 0.3: capstan factors 1.005 and 1.010), all at 2 kN elastic, the middle one
+    at middle_earlier_n two steps back: one step's tensions and the capstan factors."""
     turn = math.radians(1.0)
     nodes = np.array(
         [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.1 * math.sin(turn), 0.0], [0.3, 0.0, 0.0]]
@@ -125,13 +122,22 @@ def test_the_damped_tensions_keep_every_node_within_its_capstan_limit():
     length, unit = webbing.segments(nodes)
     u = length / (1.0 + 2000.0 / EA_N)
     earlier = u * (1.0 + 2000.0 / EA_N)
-    earlier[1] = u[1] * (1.0 + 1000.0 / EA_N)  # the middle one stretched from 1 kN
+    earlier[1] = u[1] * (1.0 + middle_earlier_n / EA_N)
     previous = np.array([earlier, u, earlier, u])
     mu = np.array([0.3, 0.3])
     tension, _ = webbing.webbing_step(
         length, unit, u.copy(), previous, mu, np.zeros(2, bool), EA_N, 2e-3, 2e-4
     )
-    cap = webbing._capstan_factors(unit, mu)
+    return tension, webbing._capstan_factors(unit, mu)
+
+
+def test_the_damped_tensions_keep_every_node_within_its_capstan_limit():
+    """The three-segment chain, its middle segment stretched fast over the last two steps (from
+    1 kN), so its damper alone would add 0.5 x 2 kN. Friction at a node holds at most the
+    capstan ratio, so the webbing slips there: the middle tension falls to the capstan factor
+    times the last segment's (it was 1.5 x before the bound), and the spool segment keeps its
+    tension."""
+    tension, cap = _three_segment_step(1000.0)
     assert cap == pytest.approx(
         [math.exp(0.3 * math.radians(1.0)), math.exp(0.3 * math.radians(2.0))], rel=1e-3
     )
@@ -146,20 +152,7 @@ def test_a_segment_slackened_by_its_damper_is_raised_to_the_capstan_limit():
     across the nodes by more than friction holds (a 48 km/h frontal pulled a bridging node
     over the lower sternum outward by 371 N that way). Bounded, the middle tension rises to
     the spool side's over its capstan factor and stays within both nodes' limits."""
-    turn = math.radians(1.0)
-    nodes = np.array(
-        [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.1 * math.sin(turn), 0.0], [0.3, 0.0, 0.0]]
-    )
-    length, unit = webbing.segments(nodes)
-    u = length / (1.0 + 2000.0 / EA_N)
-    earlier = u * (1.0 + 2000.0 / EA_N)
-    earlier[1] = u[1] * (1.0 + 3000.0 / EA_N)  # the middle one relaxed from 3 kN
-    previous = np.array([earlier, u, earlier, u])
-    mu = np.array([0.3, 0.3])
-    tension, _ = webbing.webbing_step(
-        length, unit, u.copy(), previous, mu, np.zeros(2, bool), EA_N, 2e-3, 2e-4
-    )
-    cap = webbing._capstan_factors(unit, mu)
+    tension, cap = _three_segment_step(3000.0)
     assert tension[0] == pytest.approx(2000.0, rel=1e-3)
     assert tension[1] == pytest.approx(tension[0] / cap[0], rel=1e-9)
     assert tension[1] <= 2000.0 * (1.0 + 1e-3)  # never past its elastic part
