@@ -144,8 +144,15 @@ def site_strains(indptr, indices, data, u, lever_in_m, lever_out_m, poisson_rati
     for s in range(n):
         e = measures[s]
         bending = math.hypot(measures[n + s] * lever_in_m[s], measures[2 * n + s] * lever_out_m[s])
-        out[s] = max(e + bending, poisson_ratio * (bending - e))
+        out[s] = first_principal_strain(e, bending, poisson_ratio)
     return out
+
+
+@njit(cache=True)
+def first_principal_strain(axial: float, bending: float, poisson_ratio: float) -> float:
+    """A site's strain from its axial and bending strain (strain.py): the tensile face's
+    axial + bending, or the compressive face's Poisson expansion, whichever is larger."""
+    return max(axial + bending, poisson_ratio * (bending - axial))
 
 
 class StepArrays(NamedTuple):

@@ -27,6 +27,7 @@ import pandas as pd
 from scipy import optimize
 
 from .. import risk
+from .kernels import first_principal_strain
 from .params import CageParams, Section, bone_section
 
 if TYPE_CHECKING:  # the cage builds its yielding joints from this module's sections
@@ -132,7 +133,7 @@ def _site_strain(arc: RibArc, force_n: float, kappa_in: np.ndarray) -> np.ndarra
     kappa_out = force_n * arc.moment_out_m / arc.ei_out
     bend = np.hypot(kappa_in * arc.lever_in_m, kappa_out * arc.lever_out_m)
     axial = force_n * arc.axial_per_n / arc.ea
-    return np.maximum(axial + bend, arc.poisson_ratio * (bend - axial))
+    return np.vectorize(first_principal_strain)(axial, bend, arc.poisson_ratio)
 
 
 def elastic_stiffness_n_per_m(arc: RibArc) -> float:
