@@ -259,7 +259,7 @@ def test_side_pendulum_on_the_flank_meets_the_viano_corridor(cage):
     # at the xiphoid (as the saferhbm/validation Viano-1989 set-up has it); its digitised
     # force-deflection corridor lies between 1.5 kN (lower edge, from 70 to 80 mm) and 3.2 kN
     # (upper edge, from 50 mm on), and its force curves peak at 1.6-2.8 kN within 15-33 ms.
-    # Measured: 1.97 kN at 70 mm of stroke, a 2.66 kN peak at 93 mm and 24 ms (docs/ribcage.md).
+    # Measured: 1.97 kN at 70 mm of stroke, a 2.72 kN peak at 92 mm and 24 ms (docs/ribcage.md).
     result = cal.viano_impact(cage)
     assert result.status == "ok"
     at_70mm = result.force_n[int(np.argmax(result.stroke_mm >= 70.0))]

@@ -130,7 +130,7 @@ def _tensions(
     ea: float,
     tau: float,
     dt: float,
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """Elastic plus strain-rate-damping tension of every segment (taut only), and the elastic
     part alone; previous (4, n-1), the lengths and unstretched lengths one and two steps back,
     is updated in place.

@@ -349,7 +349,9 @@ class RibCage:
             load=self.last_load,
         )
 
-    def _static_residual(self, loads, u: np.ndarray):
+    def _static_residual(
+        self, loads, u: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, LoadResult]:
         """Out-of-balance force (free DOFs, N) at displacement u, the contact and bottoming
         tangent stiffness there ((free nodes, 3, 3) blocks, N/m), the yielding joints' tangent
         less their elastic stiffness (N m/rad, yielding.static_terms) and the loads' result.
