@@ -73,5 +73,12 @@ def test_the_compiled_step_equals_the_load_objects_path(repo, frozen):
         fused.cage.peak_rib_strain_array(), reference.cage.peak_rib_strain_array()
     )
     np.testing.assert_array_equal(fused.f_n, reference.f_n)
+    # the compiled step yields the joints itself (their plastic rotation and next correction)
+    plastic = fused.cage.yielding.plastic_rad
+    np.testing.assert_array_equal(plastic, reference.cage.yielding.plastic_rad)
+    np.testing.assert_array_equal(
+        fused.cage.yield_node_forces(), reference.cage.yield_node_forces()
+    )
     if not frozen:
         assert fused.deflection_m > 0.005  # the belt and the bag have pushed the chest in
+        assert np.count_nonzero(plastic) > 0  # and some ribs have yielded

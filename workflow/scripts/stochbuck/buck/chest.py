@@ -160,15 +160,15 @@ class CoupledChest:
         bag_args = self._bag_arguments(bag, pos, rot)
         points, forces, bounds, radius, footprint, weight = _stacked(groups)
         (self.f_n, node_forces, direct_f, direct_m, force_n, moment_n, contact, u_new, v_new,
-         sound, inertia_f, inertia_m, deflection_m) = coupled_cage_step(
+         sound, inertia_f, inertia_m, deflection_m, correction) = coupled_cage_step(
             *state[:5], self.dt_s, self.share, np.asarray(belt_forces_w, float), rot,
             self.normals_th, *bag_args, state[5], geom.skin_offset_m, geom.normal, geom.area_m2,
             points, forces, bounds, radius, footprint, weight,
-            np.array((acc, alpha, omega)), *state[6:], cage.yield_node_forces(),
+            np.array((acc, alpha, omega)), *state[6:],
         )  # fmt: skip
         load = LoadResult(node_forces, direct_f, direct_m, force_n, moment_n, in_contact=contact)
         force, moment = cage.finish_coupled_step(
-            self.dt_s, load, u_new, v_new, sound, inertia_f, inertia_m
+            self.dt_s, load, u_new, v_new, sound, inertia_f, inertia_m, correction
         )
         if not sound:  # committed after the check, if at all: read the cage's state
             deflection_m = cage.chest_deflection_mm(peak=False) * 1e-3

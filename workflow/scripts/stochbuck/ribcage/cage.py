@@ -223,18 +223,22 @@ class RibCage:
     def coupled_state(self, dt_s: float) -> tuple:
         """What buck.chest_step's compiled step reads and writes of the cage: (step arrays,
         the factorised step matrix's first, start, factor, perm; positions, displacement,
-        velocity (the (n, 3) node arrays it commits into), u, v, peak sites, peak mid-sternum)."""
+        velocity (the (n, 3) node arrays it commits into), u, v, peak sites, peak mid-sternum;
+        the yielding joints' free-DOF correction at u, then their arrays, whose plastic
+        rotations it updates when it commits)."""
         s = self.network.step_solver(dt_s)
         return (
             self._arrays, s.first, s.start, s.factor, s.perm, self._pos, self._disp, self._vel,
             self._u, self._v, self._peak_site, self._peak_mid,
+            self.yielding.correction_n(self._u), *self.yielding.kernel_arrays(),
         )  # fmt: skip
 
-    def finish_coupled_step(self, dt_s, load, u_new, v_new, sound, inertia_f, inertia_m):
+    def finish_coupled_step(self, dt_s, load, u_new, v_new, sound, inertia_f, inertia_m,
+                            correction):  # fmt: skip
         """step()'s bookkeeping around buck.chest_step's compiled advance and commit (the cage
         was ok): the state (u_new, v_new) is accepted as _advance accepts it, and committed
-        here if the kernel did not (not sound, yet within the limits); returns (force_n,
-        moment_n) on the rigid thorax."""
+        here if the kernel did not (not sound, yet within the limits; the kernel's yielding
+        correction at u_new is then unset); returns (force_n, moment_n) on the rigid thorax."""
         self.last_load = load
         self.t_s += dt_s
         if not self._accepted(u_new, v_new, sound):
@@ -244,8 +248,10 @@ class RibCage:
                 self._arrays, dt_s, u_new, v_new, self._v, self._disp, self._vel, self._pos,
                 self._peak_site, self._peak_mid,
             )  # fmt: skip
+            self.yielding.commit(u_new)
+        else:
+            self.yielding.committed(u_new, correction)
         self._u, self._v = u_new, v_new
-        self.yielding.commit(u_new)
         return load.force_n - inertia_f, load.moment_nm - inertia_m
 
     def yield_node_forces(self) -> np.ndarray:

@@ -82,7 +82,7 @@ class YieldingJoints:
     def _forces(self, u: np.ndarray, update: bool) -> np.ndarray:
         r = self.rotation
         out = np.zeros(r.shape[1])
-        _joint_forces(
+        joint_forces(
             r.indptr, r.indices, r.data, np.ascontiguousarray(u, float), self.k_nm_per_rad,
             self._grid_scale, self.backbone_nm, self.plastic_rad,
             update, out,
@@ -98,8 +98,23 @@ class YieldingJoints:
 
     def commit(self, u: np.ndarray) -> None:
         """Take u as the new state: the joints that reach their backbone there yield."""
-        self._cached_n = self._forces(u, update=True)
+        self.committed(u, self._forces(u, update=True))
+
+    def committed(self, u: np.ndarray, correction: np.ndarray) -> None:
+        """u was committed by a compiled step that ran joint_forces(update=True) on it itself
+        (buck.chest_step, with kernel_arrays): keep its correction for the next step."""
+        self._cached_n = correction
         self._cached_u = np.array(u, float)
+
+    def kernel_arrays(self) -> tuple:
+        """joint_forces' arrays for a compiled step that commits: the rotation's CSR (indptr,
+        indices, data), stiffness, grid scale, backbones and the plastic rotations (changed in
+        place)."""
+        r = self.rotation
+        return (
+            r.indptr, r.indices, r.data, self.k_nm_per_rad, self._grid_scale, self.backbone_nm,
+            self.plastic_rad,
+        )  # fmt: skip
 
     def static_terms(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Deformation theory from rest (no unloading): the free-DOF correction force at u and
@@ -121,7 +136,7 @@ class YieldingJoints:
 
 
 @njit(cache=True)
-def _joint_forces(indptr, indices, data, u, k, scale, backbone, plastic, update, out):
+def joint_forces(indptr, indices, data, u, k, scale, backbone, plastic, update, out):
     """out += R^T (k theta - M) over the joints (rows of the CSR rotation R, theta = R u): M is
     k (theta - plastic) bounded by the joint's backbone at |theta| (grid step 1 / scale); with
     update, a joint on its bound takes the plastic rotation that puts it there."""
