@@ -98,6 +98,25 @@ class BuckMotion:
 ARRAY_FIELDS = ("t_s", "decel_mps2", "dv_mps", "yaw_rad", "yaw_rate_radps", "crush_fraction")
 
 
+def interval_means(rows, every: int) -> np.ndarray:
+    """(n, 3): at step k the mean of rows max(k - every, 0) .. k - 1, at k = 0 row 0: the
+    apparent gravity the rib cage steps under at step k, from the thorax's velocity change
+    since its last step (buck.chest). numpy's mean of each window, all windows at once: the
+    rows are summed in the same order and divided by the same count, so the bits are equal."""
+    g = np.asarray(rows, float)
+    out = np.empty_like(g)
+    out[0] = g[0]
+    for k in range(1, min(every, len(g))):
+        out[k] = np.mean(g[:k], axis=0)
+    if every < len(g):
+        n = len(g) - every
+        total = g[:n].copy()
+        for j in range(1, every):
+            total += g[j : j + n]
+        out[every:] = total / every
+    return out
+
+
 def end_time_s(duration_ms: float, solver: dict) -> float:
     t_end = duration_ms * MS + float(solver["post_pulse_time_s"])
     return float(np.clip(t_end, solver["min_end_time_s"], solver["max_end_time_s"]))

@@ -23,7 +23,7 @@ from .belt_step import link_loads
 from .body_surface import segment_sample
 from .chest import CoupledChest
 from .interior import Interior
-from .kinematics import BuckMotion, buck_motion, end_time_s
+from .kinematics import BuckMotion, buck_motion, end_time_s, interval_means
 from .occupant import joint_in_parent_com_frame
 from .padding import SidePads
 from .sample import (
@@ -169,6 +169,7 @@ class Simulation:
         self.max_speed = float(solver["max_speed_mps"])
         self.gravity = self.motion.gravity_history(float(self.cfg["buck_motion"]["gravity_mps2"]))
         self.crush_rate = self.motion.crush_rate_per_s()
+        self.interval_fields = None
 
     def _find_links(self) -> None:
         occ, interior = self.world.occupant, self.world.interior
@@ -441,10 +442,10 @@ class Simulation:
     def _interval_field(self, k: int) -> np.ndarray:
         """The apparent gravity the thorax's velocity change up to step k since the cage's last
         step ran under (pybullet's field of those steps, their mean; the settled field at the
-        first)."""
-        every = self.chest.every
-        steps = self.gravity[max(k - every, 0) : k] or self.gravity[k : k + 1]
-        return np.mean(np.asarray(steps, float), axis=0)
+        first): kinematics.interval_means, computed once per run."""
+        if self.interval_fields is None:
+            self.interval_fields = interval_means(self.gravity, self.chest.every)
+        return self.interval_fields[k]
 
     def _chest_bag(self):
         """The airbag's face and its force on the thorax spheres (None without such spheres):
