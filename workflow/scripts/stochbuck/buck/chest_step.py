@@ -7,8 +7,9 @@ the same order, so every sum is rounded as before (the peaks and histories are b
 pressing_forces, airbag_node_forces, the load sum of RibCage.evaluate_loads
 (ribcage.loads.summed_point_loads), kernels.advance and, when the step is sound,
 kernels.commit and the yielding joints' commit (yielding.joint_forces with update, whose
-correction the next step adds; RibCage.finish_coupled_step keeps it). The frame changes of the contact groups, the frame's motion and the cage's
-status stay in Python (numpy's small matrix products round as OpenBLAS does; chest.py).
+correction the next step adds; RibCage.finish_coupled_step keeps it). The frame changes of the
+contact groups, the frame's motion and the cage's status stay in Python (numpy's small matrix
+products round as OpenBLAS does; chest.py).
 """
 
 from __future__ import annotations
