@@ -42,6 +42,7 @@ from .world import KN, MM, MS, YawFrame, cross, matrix_from_quat, new_client, qu
 # chosen: the lower rim presses the chest along ~200 mm of its arc (a 190 mm rim radius
 # subtends +-30 deg there); five points 50 mm apart along the rim's lateral axis
 RIM_LINE_OFFSETS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
+RIM_OFFSETS_M = np.array(RIM_LINE_OFFSETS_M)
 
 
 def run_sample(
@@ -231,6 +232,10 @@ class Simulation:
         self.belt_link_order = np.array(sum(self.belt_link_nodes.values(), []), np.int64)
         counts = [len(idx) for idx in self.belt_link_nodes.values()]
         self.belt_link_bounds = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        # the belt nodes on the links the rib cage feels (the recorded chest loads)
+        self.cage_belt_idx = np.array(
+            [i for i, link in self.belt_body_nodes if link in self.cage_belt_links], np.int64
+        )
         self.belt.fit(self._belt_nodes())
         self.head0 = np.asarray(self.ls[1][0])
         self.pelvis0, self.thorax0 = self.pelvis_pose[0].copy(), self.thorax_pose[0].copy()
@@ -558,60 +563,53 @@ class Simulation:
 
     # ---- recording (every record_interval_s) ----
     def _record(self, t: float) -> None:
-        belt_pts, belt_f = self._chest_belt_loads()
+        belt_pts, belt_f = self.nodes[self.cage_belt_idx], self.forces[self.cage_belt_idx]
         bag_pts, bag_f = self._chest_airbag_loads()
         chest_total = np.sum(belt_f, axis=0) + np.sum(bag_f, axis=0)
         self._record_histories(t, float(np.linalg.norm(chest_total)))
-        to_buck, rz_t = self.frame.to_buck, self.frame.rz.T
+        frame = self.frame
+        # the loads' points and forces in the buck frame, each source's rows at once
+        side_f = np.zeros((len(self.side_f), 3))
+        side_f[:, 1] = -self.side_f
         loads = {
-            "belt": ([to_buck(p) for p in belt_pts], [rz_t @ f for f in belt_f]),
-            "airbag": ([to_buck(p) for p in bag_pts], [rz_t @ f for f in bag_f]),
-            "side_structure": (
-                [to_buck(p) for p in self.side_pts],
-                [np.array([0.0, -f, 0.0]) for f in self.side_f],
-            ),
-            "arm_on_chest": self._arm_chest_resultants(to_buck, rz_t),
+            "belt": (frame.to_buck_rows(belt_pts), belt_f @ frame.rz),
+            "airbag": (frame.to_buck_rows(bag_pts), bag_f @ frame.rz),
+            "side_structure": (frame.to_buck_rows(self.side_pts), side_f),
+            "arm_on_chest": self._arm_chest_resultants(),
             "steering_rim": self._rim_line_loads(),
         }
-        q_th = quat_from_matrix(rz_t @ self.thorax_pose[1])
-        self.thorax_hist.append(t, to_buck(self.thorax_pose[0]), q_th, loads)
+        q_th = quat_from_matrix(frame.rz.T @ self.thorax_pose[1])
+        self.thorax_hist.append(t, frame.to_buck(self.thorax_pose[0]), q_th, loads)
 
-    def _arm_chest_resultants(self, to_buck, rz_t) -> tuple[list, list]:
+    def _arm_chest_resultants(self) -> tuple[np.ndarray, np.ndarray]:
         """(points, forces), buck frame: each upper arm's contact force on the chest, at its
-        centre of pressure (zero when it does not touch)."""
-        points, forces = [], []
-        for arm in self.arm_links:
+        centre of pressure (the thorax's centre when it does not touch)."""
+        points, forces = np.empty((len(self.arm_links), 3)), np.zeros((len(self.arm_links), 3))
+        for j, arm in enumerate(self.arm_links):
             f = [fc for fc, a in zip(self.arm_chest_forces, self.arm_chest_links) if a == arm]
             p = [pc for pc, a in zip(self.arm_chest_pts, self.arm_chest_links) if a == arm]
-            total = np.sum(f, axis=0) if f else np.zeros(3)
             w = np.linalg.norm(f, axis=1) if f else np.zeros(0)
-            centre = (w @ np.asarray(p)) / w.sum() if f and w.sum() > 0 else self.thorax_pose[0]
-            points.append(to_buck(centre))
-            forces.append(rz_t @ total)
-        return points, forces
+            points[j] = (w @ np.asarray(p)) / w.sum() if f and w.sum() > 0 else self.thorax_pose[0]
+            if f:
+                forces[j] = np.sum(f, axis=0)
+        return self.frame.to_buck_rows(points), forces @ self.frame.rz
 
-    def _chest_belt_loads(self) -> tuple[list, list]:
-        """(points, forces) of the belt nodes on the links the rib cage feels."""
-        nodes = [(i, link) for i, link in self.belt_body_nodes if link in self.cage_belt_links]
-        return [self.nodes[i] for i, _ in nodes], [np.asarray(self.forces[i]) for i, _ in nodes]
-
-    def _chest_airbag_loads(self) -> tuple[list, list]:
-        """(points, forces) of the airbag on the thorax spheres, at their faces."""
+    def _chest_airbag_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        """(points, forces) of the airbag on the thorax spheres, at their faces, (k, 3)."""
         spheres = self.spheres or self._sphere_states()
         points, forces = [], []
         for (link, _, radius), sphere, f in zip(self.sphere_spec, spheres, self.bag_forces):
             if link == self.link_thorax:
                 points.append(sphere[0] - radius * self.axis)
-                forces.append(np.asarray(f))
-        return points, forces
+                forces.append(f)
+        return np.array(points, float).reshape(-1, 3), np.array(forces, float).reshape(-1, 3)
 
-    def _rim_line_loads(self) -> tuple[list, list]:
+    def _rim_line_loads(self) -> tuple[np.ndarray, np.ndarray]:
         """The rim is a line, not a point: its resultant spread along the rim's lateral axis (a
         point load of up to 10 kN would punch the cage)."""
-        to_buck, rz_t, lateral = self.frame.to_buck, self.frame.rz.T, self.st_rot[:, 1]
-        n = len(RIM_LINE_OFFSETS_M)
-        points = [to_buck(self.rim_point + o * lateral) for o in RIM_LINE_OFFSETS_M]
-        return points, [rz_t @ self.rim_force / n] * n
+        points = self.rim_point + RIM_OFFSETS_M[:, None] * self.st_rot[:, 1]
+        force = self.rim_force @ self.frame.rz / len(RIM_OFFSETS_M)
+        return self.frame.to_buck_rows(points), np.tile(force, (len(RIM_OFFSETS_M), 1))
 
     def _record_histories(self, t: float, chest_load_n: float) -> None:
         belt, to_buck = self.belt, self.frame.to_buck

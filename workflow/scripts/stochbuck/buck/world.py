@@ -176,3 +176,7 @@ class YawFrame:
 
     def to_buck(self, p_sim):
         return self.rz.T @ (np.asarray(p_sim) - self.axis) + self.axis
+
+    def to_buck_rows(self, points_sim) -> np.ndarray:
+        """to_buck of each row of a (k, 3) array, in one product."""
+        return (np.asarray(points_sim, float).reshape(-1, 3) - self.axis) @ self.rz + self.axis
