@@ -8,7 +8,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg
 
 from stochbuck.ribcage import RibCage
-from stochbuck.ribcage.kernels import _dot_vectorised, csr_arrays, csr_matvec, envelope_solve
+from stochbuck.ribcage.kernels import (
+    _dot_vectorised,
+    csr_arrays,
+    csr_matvec,
+    envelope_solve,
+    within_limit,
+)
 from stochbuck.ribcage.loads import PointLoads, moment_sum, resultant
 from stochbuck.ribcage.network import (
     EnvelopeSPD,
@@ -262,3 +268,23 @@ def test_the_static_solve_s_bottoming_tangent_is_the_step_force_s_derivative(cag
             np.testing.assert_allclose(column, derivative, rtol=1e-5, atol=1e-3)
             off_axis = max(off_axis, np.abs(np.delete(column, axis)).max())
     assert off_axis > 1e3  # the block couples the axes (N/m): a diagonal alone would miss it
+
+
+def test_the_step_kernels_soundness_is_the_cages_own_check(cage):
+    """A step is committed inside the compiled step only when RibCage._check would find nothing
+    wrong: a node just inside or just beyond the 150 mm limit, a non-finite displacement or
+    velocity, decided alike."""
+    limit = cage.params.max_displacement_m
+    n = cage.network.n_free
+    rng = np.random.default_rng(7)
+    direction = rng.normal(size=3)
+    direction /= np.linalg.norm(direction)
+    for scale in (0.5, np.nextafter(1.0, 0.0), 1.0, np.nextafter(1.0, 2.0), 1.5):
+        for bad in (None, "u_nan", "v_inf"):
+            u, v = 1e-3 * rng.normal(size=n), rng.normal(size=n)
+            u[30:33] = direction * limit * scale
+            if bad == "u_nan":
+                u[5] = np.nan
+            elif bad == "v_inf":
+                v[8] = np.inf
+            assert within_limit(u, v, limit) == (cage._check(u, v) == "")

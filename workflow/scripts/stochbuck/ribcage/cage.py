@@ -94,7 +94,7 @@ class RibCage:
             lever_out_m=strain.lever_out_m,
             poisson_ratio=float(strain.poisson_ratio),
             mid_sternum=self._mid_sternum,
-            quick_limit_m=float(params.max_displacement_m / np.sqrt(3.0)),
+            limit_m=float(params.max_displacement_m),
         )
 
     @classmethod
@@ -279,7 +279,7 @@ class RibCage:
         return True
 
     def _accepted(self, u: np.ndarray, v: np.ndarray, sound: bool) -> bool:
-        """Whether a stepped state is kept: the kernel's quick test passed (sound) or the full
+        """Whether a stepped state is kept: the kernel's test passed (sound) or the full
         check finds nothing; else the status says why and the state is not kept."""
         reason = "" if sound else self._check(u, v)
         if reason:

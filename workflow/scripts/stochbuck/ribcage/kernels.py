@@ -194,7 +194,7 @@ class StepArrays(NamedTuple):
     lever_out_m: np.ndarray
     poisson_ratio: float
     mid_sternum: tuple  # (upper node, lower node, weight of the lower)
-    quick_limit_m: float  # every component below this: no node beyond the displacement limit
+    limit_m: float  # a node displaced farther than this leaves the state unsound (RibCage._check)
 
 
 @njit(cache=True)
@@ -259,8 +259,8 @@ def advance(c, first, start, factor, perm, dt_s, node_forces, frame, pos, u, v):
     (C: the visceral dashpots linearised, plus beta K; f includes their quadratic rest).
     node_forces (n, 3) applied loads, frame (3, 3) rows: the frame's linear acceleration,
     angular acceleration and angular velocity; (first, start, factor, perm) the factorised
-    step matrix (envelope_factor). Returns (u1, v1, whether every component of u1 is below the
-    quick limit and v1 is finite: then the step is sound)."""
+    step matrix (envelope_factor). Returns (u1, v1, whether no node of u1 is beyond the
+    displacement limit and the state is finite: within_limit; then the step is sound)."""
     f = np.empty((c.free_nodes.shape[0], 3))
     for k in range(f.shape[0]):
         for j in range(3):
@@ -275,11 +275,24 @@ def advance(c, first, start, factor, perm, dt_s, node_forces, frame, pos, u, v):
         rhs[i] = c.mass_kg[i] * v[i] + dt_s * (f_free[i] - ku[i])
     v_new = envelope_solve(first, start, factor, perm, rhs)
     u_new = np.empty_like(u)
-    sound = True
     for i in range(u.shape[0]):
         u_new[i] = u[i] + dt_s * v_new[i]
-        sound = sound and abs(u_new[i]) < c.quick_limit_m and math.isfinite(v_new[i])
-    return u_new, v_new, sound
+    return u_new, v_new, within_limit(u_new, v_new, c.limit_m)
+
+
+@njit(cache=True)
+def within_limit(u, v, limit_m):
+    """RibCage._check's verdict on the free-DOF state (u, v) without its reason: every value
+    finite and no node displaced by more than limit_m (each node's norm summed as numpy's norm
+    sums it, (x^2 + y^2) + z^2, so the two never disagree)."""
+    for i in range(v.shape[0]):
+        if not math.isfinite(v[i]):
+            return False
+    for k in range(u.shape[0] // 3):
+        x, y, z = u[3 * k], u[3 * k + 1], u[3 * k + 2]
+        if not math.sqrt((x * x + y * y) + z * z) <= limit_m:  # nan and inf fail too
+            return False
+    return True
 
 
 @njit(cache=True)
