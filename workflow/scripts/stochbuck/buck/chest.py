@@ -170,7 +170,7 @@ class CoupledChest:
         force, moment = cage.finish_coupled_step(
             self.dt_s, load, u_new, v_new, sound, inertia_f, inertia_m, correction
         )
-        if not sound:  # committed after the check, if at all: read the cage's state
+        if not sound:  # not committed: the cage's last state
             deflection_m = cage.chest_deflection_mm(peak=False) * 1e-3
         self.deflection_m = deflection_m
         return rot @ (force - load.force_n), rot @ (moment - load.moment_nm)

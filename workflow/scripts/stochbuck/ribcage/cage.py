@@ -236,21 +236,14 @@ class RibCage:
     def finish_coupled_step(self, dt_s, load, u_new, v_new, sound, inertia_f, inertia_m,
                             correction):  # fmt: skip
         """step()'s bookkeeping around buck.chest_step's compiled advance and commit (the cage
-        was ok): the state (u_new, v_new) is accepted as _advance accepts it, and committed
-        here if the kernel did not (not sound, yet within the limits; the kernel's yielding
-        correction at u_new is then unset); returns (force_n, moment_n) on the rigid thorax."""
+        was ok): a sound state was committed by the kernel, with its yielding correction at
+        u_new, and is kept; an unsound one is not (the status says why); returns (force_n,
+        moment_n) on the rigid thorax."""
         self.last_load = load
         self.t_s += dt_s
         if not self._accepted(u_new, v_new, sound):
             return load.force_n, load.moment_nm
-        if not sound:
-            inertia_f, inertia_m = commit(
-                self._arrays, dt_s, u_new, v_new, self._v, self._disp, self._vel, self._pos,
-                self._peak_site, self._peak_mid,
-            )  # fmt: skip
-            self.yielding.commit(u_new)
-        else:
-            self.yielding.committed(u_new, correction)
+        self.yielding.committed(u_new, correction)
         self._u, self._v = u_new, v_new
         return load.force_n - inertia_f, load.moment_nm - inertia_m
 
@@ -279,12 +272,11 @@ class RibCage:
         return True
 
     def _accepted(self, u: np.ndarray, v: np.ndarray, sound: bool) -> bool:
-        """Whether a stepped state is kept: the kernel's test passed (sound) or the full
-        check finds nothing; else the status says why and the state is not kept."""
-        reason = "" if sound else self._check(u, v)
-        if reason:
-            self.status = reason
-        return not reason
+        """Whether a stepped state is kept: the kernel's within_limit passed (sound); else the
+        status says why (_check, which fails exactly the states within_limit fails)."""
+        if not sound:
+            self.status = self._check(u, v)
+        return sound
 
     def _check(self, u: np.ndarray, v: np.ndarray) -> str:
         """Why the state (u, v) is unsound ("" if it is not): non-finite, or a node displaced
