@@ -41,8 +41,7 @@ from .world import KN, MM, MS, YawFrame, cross, matrix_from_quat, new_client, qu
 
 # chosen: the lower rim presses the chest along ~200 mm of its arc (a 190 mm rim radius
 # subtends +-30 deg there); five points 50 mm apart along the rim's lateral axis
-RIM_LINE_OFFSETS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
-RIM_OFFSETS_M = np.array(RIM_LINE_OFFSETS_M)
+RIM_LINE_OFFSETS_M = np.array([-0.1, -0.05, 0.0, 0.05, 0.1])
 
 
 def run_sample(
@@ -137,6 +136,7 @@ class Simulation:
         self.chest = None
         if rib_cage is not None:
             self.chest = CoupledChest(rib_cage, self.dt, every, frontal_cage)
+            self.interval_fields = interval_means(self.gravity, every)
         self._fit_belt()
         self._reset_monitors()
 
@@ -170,7 +170,6 @@ class Simulation:
         self.max_speed = float(solver["max_speed_mps"])
         self.gravity = self.motion.gravity_history(float(self.cfg["buck_motion"]["gravity_mps2"]))
         self.crush_rate = self.motion.crush_rate_per_s()
-        self.interval_fields = None
 
     def _find_links(self) -> None:
         occ, interior = self.world.occupant, self.world.interior
@@ -447,9 +446,7 @@ class Simulation:
     def _interval_field(self, k: int) -> np.ndarray:
         """The apparent gravity the thorax's velocity change up to step k since the cage's last
         step ran under (pybullet's field of those steps, their mean; the settled field at the
-        first): kinematics.interval_means, computed once per run."""
-        if self.interval_fields is None:
-            self.interval_fields = interval_means(self.gravity, self.chest.every)
+        first): kinematics.interval_means, computed with the chest."""
         return self.interval_fields[k]
 
     def _chest_bag(self):
@@ -607,9 +604,9 @@ class Simulation:
     def _rim_line_loads(self) -> tuple[np.ndarray, np.ndarray]:
         """The rim is a line, not a point: its resultant spread along the rim's lateral axis (a
         point load of up to 10 kN would punch the cage)."""
-        points = self.rim_point + RIM_OFFSETS_M[:, None] * self.st_rot[:, 1]
-        force = self.rim_force @ self.frame.rz / len(RIM_OFFSETS_M)
-        return self.frame.to_buck_rows(points), np.tile(force, (len(RIM_OFFSETS_M), 1))
+        points = self.rim_point + RIM_LINE_OFFSETS_M[:, None] * self.st_rot[:, 1]
+        force = self.rim_force @ self.frame.rz / len(RIM_LINE_OFFSETS_M)
+        return self.frame.to_buck_rows(points), np.tile(force, (len(RIM_LINE_OFFSETS_M), 1))
 
     def _record_histories(self, t: float, chest_load_n: float) -> None:
         belt, to_buck = self.belt, self.frame.to_buck
