@@ -53,25 +53,32 @@ def _bare_stepping_s(client, cfg: dict, n_steps: int, repeats: int) -> list[floa
     return out
 
 
+def study_inputs(n_samples: int, seed: int) -> tuple:
+    """What the buck benchmarks run: the default config's buck, its pulse basis, the rows of an
+    n_samples LHS design over the catalogue, a client with the occupant settled (outside the
+    timings; cached per process) and the rib cage. The first row is run once untimed: numba
+    loads its compiled kernels from the cache once per process (about 1 s)."""
+    cfg = load_buck_config(REPO / "config" / "buck.yaml")
+    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
+    catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
+    rows = sample_design(catalogue, n_samples, seed).to_dict("records")
+    client = new_client()
+    settled_state(client, cfg)
+    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
+    run_sample(rows[0], cfg, basis, client=client, rib_cage=cage)
+    return cfg, basis, rows, client, cage
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--n-samples", type=int, default=20)
     parser.add_argument("--seed", type=int, default=2015)
     args = parser.parse_args()
-    cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
-    catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
-    design = sample_design(catalogue, args.n_samples, args.seed)
-    client = new_client()
-    settled_state(client, cfg)  # settle once, outside the timings (cached per process)
-    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
-    # numba loads its compiled kernels from the cache once per process (about 1 s): one
-    # untimed run of the first sample keeps that out of the per-sample times
-    run_sample(design.iloc[0].to_dict(), cfg, basis, client=client, rib_cage=cage)
+    cfg, basis, rows, client, cage = study_inputs(args.n_samples, args.seed)
     times, rigid_times, steps, statuses = [], [], [], []
     dt = cfg["solver"]["time_step_s"]
-    for row in design.to_dict("records"):
+    for row in rows:
         start = time.perf_counter()
         result = run_sample(row, cfg, basis, client=client, rib_cage=cage)
         times.append(time.perf_counter() - start)

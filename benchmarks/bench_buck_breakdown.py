@@ -25,20 +25,16 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
-import yaml
 from numba import _dispatcher
 from numba.core.registry import CPUDispatcher
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
-from stochbuck.buck import load_buck_config, run_sample, world  # noqa: E402
+from bench_buck import study_inputs  # noqa: E402
+
+from stochbuck.buck import run_sample, world  # noqa: E402
 from stochbuck.buck.run import Simulation  # noqa: E402
-from stochbuck.buck.sample_world import settled_state  # noqa: E402
-from stochbuck.config.catalogue import load_parameter_catalogue  # noqa: E402
-from stochbuck.design import sample_design  # noqa: E402
-from stochbuck.pulse import load_pulse_basis  # noqa: E402
-from stochbuck.ribcage import RibCage  # noqa: E402
 
 
 class Timers:
@@ -121,19 +117,10 @@ def main() -> None:
     args = parser.parse_args()
     timers = Timers()
     instrument(timers)
-    cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
-    design = sample_design(
-        load_parameter_catalogue(REPO / "config" / "parameters.yaml"), args.n_samples, args.seed
-    )
-    client = world.new_client()
-    settled_state(client, cfg)
-    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
-    run_sample(design.iloc[0].to_dict(), cfg, basis, client=client, rib_cage=cage)
+    cfg, basis, rows, client, cage = study_inputs(args.n_samples, args.seed)  # timed client
     timers.clear()
     times = []
-    for row in design.to_dict("records"):
+    for row in rows:
         start = time.perf_counter()
         run_sample(row, cfg, basis, client=client, rib_cage=cage)
         times.append(time.perf_counter() - start)

@@ -1,14 +1,14 @@
 """Benchmark: a buck step's wall time split by the phases of the step loop (buck/run.py).
 
-The same LHS samples as bench_buck.py (rib cage in the loop). Each phase method of Simulation
+The samples: rows 2 to n + 1 of an (n + 1)-sample LHS design (bench_buck.study_inputs, which
+runs the first row once untimed), rib cage in the loop. Each phase method of Simulation
 (`_move_buck`, `_apply_belt`, `_step_chest`, ...) is wrapped in a timer, and inside two of them
 the compiled call that does most of their work (the coupled cage step, the belt footprints'
 contact_shares) is timed as well, so that phase's Python is what remains. The step's remainder
 is pybullet's stepSimulation, the joint and rim torques and the loop itself. Unlike
 bench_buck_breakdown.py, numba's dispatch is left alone, so the run is as fast as bench_buck's.
 The shares of one run hold while the shared machine's speed drifts (its absolute times moved by
-1.5x within an hour on 2026-12-25), so compare shares between commits, not times. The first
-sample is run once untimed (numba's kernels load then). Last line:
+1.5x within an hour on 2026-12-25), so compare shares between commits, not times. Last line:
 chest_python_share=<(_step_chest - its kernel) / step> us_per_step=<step mean>
 """
 
@@ -20,19 +20,13 @@ import time
 from collections import Counter
 from pathlib import Path
 
-import yaml
-
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
-from stochbuck.buck import chest, load_buck_config, run_sample  # noqa: E402
+from bench_buck import study_inputs  # noqa: E402
+
+from stochbuck.buck import chest, run_sample  # noqa: E402
 from stochbuck.buck.run import Simulation  # noqa: E402
-from stochbuck.buck.sample_world import settled_state  # noqa: E402
-from stochbuck.buck.world import new_client  # noqa: E402
-from stochbuck.config.catalogue import load_parameter_catalogue  # noqa: E402
-from stochbuck.design import sample_design  # noqa: E402
-from stochbuck.pulse import load_pulse_basis  # noqa: E402
-from stochbuck.ribcage import RibCage  # noqa: E402
 
 PHASES = (
     "_move_buck", "_read_occupant", "_apply_belt", "_apply_airbag", "_apply_pads",
@@ -72,15 +66,7 @@ def main() -> None:
     parser.add_argument("--n-samples", type=int, default=8)
     parser.add_argument("--seed", type=int, default=2015)
     args = parser.parse_args()
-    cfg = load_buck_config(REPO / "config" / "buck.yaml")
-    study = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    basis = load_pulse_basis(REPO / study["pulse"]["basis_file"])
-    catalogue = load_parameter_catalogue(REPO / "config" / "parameters.yaml")
-    rows = sample_design(catalogue, args.n_samples + 1, args.seed).to_dict("records")
-    client = new_client()
-    settled_state(client, cfg)
-    cage = RibCage.from_config(REPO / "config" / "ribcage.yaml")
-    run_sample(rows[0], cfg, basis, client=client, rib_cage=cage)  # numba's kernels load
+    cfg, basis, rows, client, cage = study_inputs(args.n_samples + 1, args.seed)
     totals, steps = Counter(), [0]
     instrument(totals, steps)
     for row in rows[1:]:
